@@ -19,13 +19,14 @@ namespace coscad {
 
 namespace {
 
-// The program whose pressure angle shapes the mean size error.
-CamProgram shape_program(const Case& c) {
-  if (c.lift_error.reference_motion == "program") return CamProgram(c.model.program);
+// The cam whose pressure angle and segments shape the simulated error: the
+// program itself, or the same program cut to `reference_motion`.
+std::shared_ptr<const CamProgram> shape_program(const Case& c, std::shared_ptr<const CamProgram> ideal) {
+  if (c.lift_error.reference_motion == "program") return ideal;
   ProgramSpec spec = c.model.program;
   spec.motion = c.lift_error.reference_motion;
   for (SegmentSpec& s : spec.segments) s.motion.clear();
-  return CamProgram(spec);
+  return std::make_shared<const CamProgram>(spec);
 }
 
 }  // namespace
@@ -37,8 +38,9 @@ Excitation build_excitation(const Case& c) {
   const double sm = effective_smoothing(e);
   MachinedLift m;
   if (e.mode == "simulated") {
-    const DiscreteLiftError knots = simulate_lift_error(shape_program(c), make_cam_geometry(c.model.cam), e.spec);
-    m = simulated_machined_lift(ideal, knots, sm);
+    const auto shape = shape_program(c, ideal);
+    const DiscreteLiftError knots = simulate_lift_error(*shape, make_cam_geometry(c.model.cam), e.spec);
+    m = simulated_machined_lift(ideal, shape, knots, sm);
   } else {
     const InspectionTable table = read_inspection_file(e.file);
     DiscreteLiftError knots;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "reference/input_error.h"
 
@@ -78,25 +80,76 @@ double max_abs_slope(const SmoothingSpline& s) {
   return m;
 }
 
-namespace {
-double rate_mm_per_deg(const SmoothingSpline& error_spline) {
-  return max_abs_slope(error_spline) * 1000.0 * std::numbers::pi / 180.0;
+double max_abs_slope_difference(const SmoothingSpline& s, const LiftProfile& ideal) {
+  const auto x = s.knots();
+  const auto f = [&](double t) { return std::abs(s.at(t).ds - ideal.at(t).ds); };
+  constexpr int kSamples = 32;          // per knot interval
+  constexpr double kCandidate = 0.99;   // refine every sample within 1 % of the largest
+  constexpr int kGoldenSteps = 60;      // shrinks the bracket by 0.618^60 ~ 3e-13
+  std::vector<std::pair<double, double>> samples;  // (t, f(t))
+  double best = 0.0;
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double h = x[i + 1] - x[i];
+    for (int j = 0; j < kSamples; ++j) {
+      const double t = x[i] + h * j / kSamples;
+      samples.emplace_back(t, f(t));
+      best = std::max(best, samples.back().second);
+    }
+  }
+  samples.emplace_back(x.back(), f(x.back()));
+  best = std::max(best, samples.back().second);
+  const double threshold = kCandidate * best;
+  const double invphi = (std::sqrt(5.0) - 1.0) / 2.0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (samples[k].second < threshold) continue;
+    // The bracket: the neighbouring samples (a maximum between samples lies
+    // within one sample spacing of the largest sample next to it).
+    double a = samples[k > 0 ? k - 1 : k].first;
+    double b = samples[k + 1 < samples.size() ? k + 1 : k].first;
+    double c = b - invphi * (b - a), d = a + invphi * (b - a);
+    double fc = f(c), fd = f(d);
+    for (int it = 0; it < kGoldenSteps && b - a > 0.0; ++it) {
+      if (fc > fd) {
+        b = d;
+        d = c;
+        fd = fc;
+        c = b - invphi * (b - a);
+        fc = f(c);
+      } else {
+        a = c;
+        c = d;
+        fc = fd;
+        d = a + invphi * (b - a);
+        fd = f(d);
+      }
+    }
+    best = std::max({best, fc, fd});
+  }
+  return best;
 }
+
+namespace {
+constexpr double kMmPerDegPerMPerRad = 1000.0 * std::numbers::pi / 180.0;
 }  // namespace
 
-MachinedLift simulated_machined_lift(std::shared_ptr<const CamProgram> ideal, const DiscreteLiftError& e,
+MachinedLift simulated_machined_lift(std::shared_ptr<const CamProgram> ideal,
+                                     std::shared_ptr<const CamProgram> reference, const DiscreteLiftError& e,
                                      double smoothing) {
-  std::vector<double> lift(e.error_m.size());
-  for (std::size_t k = 0; k < lift.size(); ++k) lift[k] = ideal->at(e.angle_rad[k]).s + e.error_m[k];
-  SmoothingSpline whole = SmoothingSpline::fit(e.angle_rad, lift, e.sd_m, smoothing);
-  const SmoothingSpline alone = SmoothingSpline::fit(e.angle_rad, e.error_m, e.sd_m, smoothing);
-  return {std::make_shared<SplineLift>(std::move(whole), nullptr), e, rate_mm_per_deg(alone)};
+  const auto spline_of = [&](const CamProgram& program) {
+    std::vector<double> lift(e.error_m.size());
+    for (std::size_t k = 0; k < lift.size(); ++k) lift[k] = program.at(e.angle_rad[k]).s + e.error_m[k];
+    return SmoothingSpline::fit(e.angle_rad, lift, e.sd_m, smoothing);
+  };
+  SmoothingSpline whole = spline_of(*ideal);
+  const double rate = reference == ideal ? max_abs_slope_difference(whole, *ideal)
+                                         : max_abs_slope_difference(spline_of(*reference), *reference);
+  return {std::make_shared<SplineLift>(std::move(whole), nullptr), e, rate * kMmPerDegPerMPerRad};
 }
 
 MachinedLift inspection_machined_lift(std::shared_ptr<const CamProgram> ideal, const DiscreteLiftError& e,
                                       double smoothing) {
   SmoothingSpline alone = SmoothingSpline::fit(e.angle_rad, e.error_m, e.sd_m, smoothing);
-  const double rate = rate_mm_per_deg(alone);
+  const double rate = max_abs_slope(alone) * kMmPerDegPerMPerRad;
   return {std::make_shared<SplineLift>(std::move(alone), std::move(ideal)), e, rate};
 }
 

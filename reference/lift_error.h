@@ -11,8 +11,15 @@
 // 360 degrees repeats the one at 0, so the error is periodic.
 // Inspection: a measured error table, splined on its own (SM, default 0)
 // and added to the ideal lift (section 5.3 (a)).
-// "Max rate of deviation" (Tables 6.5-6.19) is the largest |dE/dtheta| of the
-// error function smoothed on its own, in mm/deg, the same for every motion.
+// "Max rate of deviation" (Tables 6.5-6.19, DEVN) is the largest slope, in
+// mm/deg, of the lift error function: machined lift minus ideal lift. For a
+// simulated error that is the spline of (reference ideal + error) minus the
+// reference ideal, the reference being the cam that shaped the error
+// (`lift_error.reference_motion`), so one realisation has one rate for every
+// motion; at large SM it includes how far the fit smooths the lift itself,
+// which is what Table 6.18's SM = 100 row shows (0.000546 mm/deg, above the
+// 0.000426 of the size error alone). For inspection data it is the slope of
+// the error spline itself.
 #pragma once
 
 #include <cstdint>
@@ -65,11 +72,15 @@ class SplineLift final : public LiftProfile {
 struct MachinedLift {
   std::shared_ptr<const LiftProfile> lift;  // drives the dynamics
   DiscreteLiftError knots;                  // the discrete error
-  double max_rate_of_deviation_mm_per_deg;  // of the error smoothed on its own
+  double max_rate_of_deviation_mm_per_deg;  // of the lift error function (above)
 };
 
-// Simulated: the spline of the whole discrete lift (ideal + error at the knots).
-MachinedLift simulated_machined_lift(std::shared_ptr<const CamProgram> ideal, const DiscreteLiftError& error,
+// Simulated: the spline of the whole discrete lift (ideal + error at the
+// knots) drives the dynamics; the rate of deviation is of the error function
+// of `reference` (the cam whose pressure angle and segments shaped the error;
+// pass `ideal` itself when the error was shaped by the same program).
+MachinedLift simulated_machined_lift(std::shared_ptr<const CamProgram> ideal,
+                                     std::shared_ptr<const CamProgram> reference, const DiscreteLiftError& error,
                                      double smoothing);
 
 // Inspection: the spline of the error alone, added to the ideal lift.
@@ -78,6 +89,12 @@ MachinedLift inspection_machined_lift(std::shared_ptr<const CamProgram> ideal, c
 
 // Largest |S'| of a spline over its knots, exactly (S' is quadratic per piece).
 double max_abs_slope(const SmoothingSpline& spline);
+
+// Largest |S'(x) - s'(x)| over the spline's knot range, s' the ideal lift's
+// slope: sampled 32 times per knot interval, then refined by golden-section
+// search around every sample within 1 % of the largest (S' - s' is smooth
+// inside a piece; the slope of every motion law is continuous).
+double max_abs_slope_difference(const SmoothingSpline& spline, const LiftProfile& ideal);
 
 // Mean (4.21) and variance (4.22) of several measured realisations at each
 // angle (all on the same angles; at least two realisations).

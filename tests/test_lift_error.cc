@@ -81,29 +81,72 @@ TEST_CASE("a simulated realisation: mean follows the pressure angle and waviness
   }
 }
 
-TEST_CASE("the machined lift: SM = 0 interpolates the discrete lift and the rate is of the error alone", "[lift_error]") {
+TEST_CASE("the machined lift: SM = 0 interpolates the discrete lift and the rate is of machined minus ideal", "[lift_error]") {
   auto p = std::make_shared<const CamProgram>(default_program());
   const CamGeometry g = make_cam_geometry(CamParameters{});
   LiftErrorSpec spec;
   const DiscreteLiftError e = simulate_lift_error(*p, g, spec);
-  const MachinedLift m = simulated_machined_lift(p, e, 0.0);
+  const MachinedLift m = simulated_machined_lift(p, p, e, 0.0);
   // Interpolation at the knots to rounding of lifts of 0.0254 m.
   constexpr double kKnotAtol = 1e-15;
   for (std::size_t k = 0; k < e.angle_rad.size(); k += 17) {
     CHECK(std::abs(m.lift->at(e.angle_rad[k]).s - (p->at(e.angle_rad[k]).s + e.error_m[k])) <= kKnotAtol);
   }
   // The rate of deviation is at least the largest chord slope of the
-  // discrete error (an interpolating curve must reach every chord's slope).
+  // discrete error (machined minus ideal passes through every knot's error,
+  // so by the mean value theorem its slope reaches every chord's).
   double chord = 0.0;
   for (std::size_t k = 0; k + 1 < e.angle_rad.size(); ++k) {
     chord = std::max(chord, std::abs(e.error_m[k + 1] - e.error_m[k]) / (e.angle_rad[k + 1] - e.angle_rad[k]));
   }
   CHECK(m.max_rate_of_deviation_mm_per_deg >= chord * 1000.0 * kDeg);
-  // And it does not depend on the motion: the same error gives the same rate.
+  // It is the reference cam's: another motion with the same reference gives
+  // the same rate, and with itself as reference a different one.
   ProgramSpec other = default_program();
   other.motion = "modified_sine";
-  const MachinedLift m2 = simulated_machined_lift(std::make_shared<const CamProgram>(other), e, 0.0);
-  CHECK(m2.max_rate_of_deviation_mm_per_deg == m.max_rate_of_deviation_mm_per_deg);
+  const auto q = std::make_shared<const CamProgram>(other);
+  CHECK(simulated_machined_lift(q, p, e, 35.0).max_rate_of_deviation_mm_per_deg ==
+        simulated_machined_lift(p, p, e, 35.0).max_rate_of_deviation_mm_per_deg);
+  CHECK(simulated_machined_lift(q, q, e, 35.0).max_rate_of_deviation_mm_per_deg !=
+        simulated_machined_lift(p, p, e, 35.0).max_rate_of_deviation_mm_per_deg);
+}
+
+TEST_CASE("the rate of deviation at large SM includes the smoothing of the lift itself", "[lift_error]") {
+  // With no error at all, SM = 100 still pulls the spline off the cycloid
+  // (the constraint lets each knot move by about one sd), so machined minus
+  // ideal has a slope; SM = 0 interpolates the cycloid, whose 2 degree
+  // interpolation slope error is orders of magnitude smaller.
+  auto p = std::make_shared<const CamProgram>(default_program());
+  const CamGeometry g = make_cam_geometry(CamParameters{});
+  LiftErrorSpec spec;
+  DiscreteLiftError e = simulate_lift_error(*p, g, spec);
+  std::fill(e.error_m.begin(), e.error_m.end(), 0.0);
+  const double smoothed = simulated_machined_lift(p, p, e, 100.0).max_rate_of_deviation_mm_per_deg;
+  const double interpolated = simulated_machined_lift(p, p, e, 0.0).max_rate_of_deviation_mm_per_deg;
+  CHECK(smoothed > 1e-4);  // mm/deg: a visible fraction of Table 6.18's 0.000546
+  CHECK(interpolated < 1e-2 * smoothed);
+}
+
+TEST_CASE("max_abs_slope_difference finds the largest slope of spline minus lift", "[lift_error]") {
+  // Against a dense scan at 1e-5 of the knot spacing: the scan can only
+  // fall short of the true maximum, by about (spacing)^2 |f''| / 8.
+  constexpr double kDenseAtol = 1e-12;  // m/rad, relative to slopes near 1e-5
+  auto p = std::make_shared<const CamProgram>(default_program());
+  const CamGeometry g = make_cam_geometry(CamParameters{});
+  LiftErrorSpec spec;
+  const DiscreteLiftError e = simulate_lift_error(*p, g, spec);
+  std::vector<double> lift(e.error_m.size());
+  for (std::size_t k = 0; k < lift.size(); ++k) lift[k] = p->at(e.angle_rad[k]).s + e.error_m[k];
+  const SmoothingSpline s = SmoothingSpline::fit(e.angle_rad, lift, e.sd_m, 35.0);
+  double dense = 0.0;
+  const int n = 360 * 2000;
+  for (int i = 0; i <= n; ++i) {
+    const double t = 2.0 * std::numbers::pi * i / n;
+    dense = std::max(dense, std::abs(s.at(t).ds - p->at(t).ds));
+  }
+  const double found = max_abs_slope_difference(s, *p);
+  CHECK(found >= dense - 1e-16);
+  CHECK(found == Approx(dense).margin(kDenseAtol));
 }
 
 TEST_CASE("max_abs_slope finds the largest slope inside a piece", "[lift_error]") {
