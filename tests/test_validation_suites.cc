@@ -5,6 +5,11 @@
 // check silently dropped from the data fails here.
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
 #include "validation/table_suite.h"
 
 using namespace coscad;
@@ -65,5 +70,58 @@ TEST_CASE("statistical suite: thesis draws against Monte Carlo bands", "[validat
   CHECK(n.total == 28 + 28 + 49 + 32 + 48 + 477 + 105);
   // Each explained value carries its explanation in the spec; the count is
   // pinned so that a new one is a decision, not an accident.
-  CHECK(n.explained == 63);
+  CHECK(n.explained == 62);
+}
+
+namespace {
+
+// A data folder of one spec on `coscad theory` (the A.12 spring modes, which
+// pass) with the given exception block; returns its checks.
+std::vector<CheckResult> run_spec_with_exception(const std::string& name, const std::string& exception) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("coscad_exception_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "validation");
+  std::filesystem::create_directories(dir / "analytic");
+  std::ofstream(dir / "analytic" / "modes.csv") << "row,label,mode_1\n"
+                                                  << "basic,basic data,@spring_modes_closed_form_rad_per_s.0\n";
+  std::ofstream(dir / "validation" / "modes.toml")
+      << "id = \"X\"\ntitle = \"t\"\nsuite = \"analytic\"\ncommand = \"theory\"\n"
+      << "table = \"../analytic/modes.csv\"\nset = []\n\n"
+      << "[[check]]\ncolumn = \"mode_1\"\nquantity = \"spring_modes_rad_per_s.0\"\nrtol = 1e-9\nreason = \"r\"\n\n"
+      << exception;
+  std::vector<CheckResult> out;
+  for (const TableResult& t : run_table_suites(dir.string(), {"analytic"}, {})) {
+    out.insert(out.end(), t.checks.begin(), t.checks.end());
+  }
+  std::filesystem::remove_all(dir);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("an exception no value needs is a failing check", "[validation]") {
+  SECTION("it explains a value that passes") {
+    const auto checks = run_spec_with_exception(
+        "stale", "[[exception]]\nrows = [\"basic\"]\ncolumns = [\"mode_1\"]\nexplanation = \"was off\"\n");
+    REQUIRE(checks.size() == 2);
+    CHECK(checks[0].passed);
+    CHECK(checks[1].id == "X.exception.1");
+    CHECK_FALSE(checks[1].passed);
+    CHECK_FALSE(checks[1].explained);
+    CHECK(checks[1].computed == "stale: all 1 values pass");
+  }
+  SECTION("it names a row the table does not have") {
+    const auto checks = run_spec_with_exception(
+        "misspelt", "[[exception]]\nrows = [\"basik\"]\ncolumns = [\"mode_1\"]\nexplanation = \"was off\"\n");
+    REQUIRE(checks.size() == 2);
+    CHECK(checks[1].computed == "matches no value");
+    CHECK_FALSE(checks[1].passed);
+  }
+  SECTION("an exception with a tolerance of its own is in use where it matches") {
+    const auto checks = run_spec_with_exception(
+        "tolerance", "[[exception]]\nrows = [\"basic\"]\ncolumns = [\"mode_1\"]\nrtol = 1e-6\nreason = \"wider\"\n");
+    REQUIRE(checks.size() == 1);
+    CHECK(checks[0].passed);
+    CHECK(checks[0].tolerance.reason == "wider");
+  }
 }

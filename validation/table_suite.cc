@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -29,7 +30,10 @@ namespace {
 //  just_above  ref < computed <= ref + max(atol, rtol |ref|) (the thesis's
 //              "just above N rpm")
 //  in_band     the thesis value inside a computed {p2.5, p97.5} object
-// Outside, a check fails unless an exception of the spec explains it.
+// Outside, a check fails unless an exception of the spec explains it. An
+// exception that is no longer needed is itself a failing check: one that
+// matches no value (a misspelt row or column), or one that only explains and
+// every value it covers now passes (it would hide a later regression).
 struct ColumnCheck {
   std::string column;
   std::string quantity;
@@ -46,6 +50,7 @@ struct Exception {
 };
 
 struct TableSpec {
+  std::string file;  // the spec's own path
   std::string id, title, suite, command, table, provenance;
   // A table the model cannot reproduce (its input data is not available):
   // every check is shown, none counts as passed or failed.
@@ -122,6 +127,7 @@ TableSpec read_spec(const std::filesystem::path& path) {
                      ": expected valid TOML, got a syntax error: " + std::string(e.description()));
   }
   TableSpec s;
+  s.file = std::filesystem::path(file).filename().string();
   s.id = text(t, "id", file);
   s.title = text(t, "title", file);
   s.suite = text(t, "suite", file);
@@ -300,6 +306,7 @@ void run_table(const TableSpec& spec, ResultCache& cache, TableResult& out) {
   };
   const std::size_t row_col = column_index("row");
   const std::size_t label_col = column_index("label");
+  std::vector<std::size_t> matched(spec.exceptions.size(), 0), needed(spec.exceptions.size(), 0);
   for (const std::vector<std::string>& row : csv.rows) {
     std::vector<std::string> settings = spec.settings;
     for (std::size_t i = 0; i < csv.header.size(); ++i) {
@@ -321,13 +328,22 @@ void run_table(const TableSpec& spec, ResultCache& cache, TableResult& out) {
       c.reference = ref_text;
       c.tolerance = check.tolerance;
       std::string explanation;
-      for (const Exception& e : spec.exceptions) {
+      std::optional<std::size_t> explaining;  // the exception whose explanation applies
+      for (std::size_t k = 0; k < spec.exceptions.size(); ++k) {
+        const Exception& e = spec.exceptions[k];
         const bool row_match = std::find(e.rows.begin(), e.rows.end(), row[row_col]) != e.rows.end();
         const bool col_match = e.columns.empty() ||
                                std::find(e.columns.begin(), e.columns.end(), check.column) != e.columns.end();
         if (!row_match || !col_match) continue;
-        if (!e.tolerance.reason.empty()) c.tolerance = e.tolerance;
-        explanation = e.explanation;
+        ++matched[k];
+        if (!e.tolerance.reason.empty()) {
+          c.tolerance = e.tolerance;
+          ++needed[k];  // a tolerance of its own is in use wherever it matches
+        }
+        if (!e.explanation.empty()) {
+          explanation = e.explanation;
+          explaining = k;
+        }
       }
       if (spec.command == "montecarlo") {
         compare_with_realisations(check.kind, cached.samples, ref_text, c);
@@ -343,9 +359,26 @@ void run_table(const TableSpec& spec, ResultCache& cache, TableResult& out) {
       if (!c.passed && !explanation.empty()) {
         c.explained = true;
         c.explanation = explanation;
+        if (explaining) ++needed[*explaining];
       }
       out.checks.push_back(std::move(c));
     }
+  }
+  for (std::size_t k = 0; k < spec.exceptions.size(); ++k) {
+    if (needed[k] > 0 || !spec.not_reproducible.empty()) continue;
+    const Exception& e = spec.exceptions[k];
+    CheckResult c;
+    c.id = spec.id + ".exception." + std::to_string(k + 1);
+    c.suite = spec.suite;
+    c.quantity = "exception";
+    c.provenance = spec.file + ", exception " + std::to_string(k + 1);
+    c.reference = "in use";
+    c.computed = matched[k] == 0 ? "matches no value" : "stale: all " + std::to_string(matched[k]) + " values pass";
+    c.explanation = matched[k] == 0 ? "no row and column of the table match this exception: check its names"
+                                    : "every value this exception explains now passes: remove it (\"" +
+                                          e.explanation.substr(0, 80) + "...\")";
+    c.passed = false;
+    out.checks.push_back(std::move(c));
   }
 }
 
