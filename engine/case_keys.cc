@@ -218,6 +218,9 @@ const std::vector<KeyDef>& registry() {
       d.get = [](const Case& c) -> CaseValue { return c.model.spring.surge; };
       k.push_back(d);
     }
+    k.push_back(number("spring.irs0_lumped_mass_fraction", "(dimensionless)", non_negative(1.0),
+                       "share of M_rs on the follower when spring.surge = false",
+                       [](Case& c) -> double& { return c.model.spring.irs0_lumped_mass_fraction; }));
     {
       KeyDef d{"spring.damping_split", Type::text, "", {}, {"stiffness_proportional", "uniform"}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) {

@@ -29,7 +29,7 @@ CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p,
   d.total_inertia_kg_m2 = d.cam.inertia_kg_m2 + p.camshaft.inertia_kg_m2;
   d.follower_damping_N_s_per_m =
       p.follower.damping_ratio * 2.0 * std::sqrt(p.follower.stiffness_N_per_m * p.follower.mass_kg);
-  d.follower_mass_kg = p.follower.mass_kg + (p.spring.surge ? 0.0 : p.spring.mass_kg / 3.0);
+  d.follower_mass_kg = p.follower.mass_kg + (p.spring.surge ? 0.0 : p.spring.mass_kg * p.spring.irs0_lumped_mass_fraction);
   d.friction_factor = p.follower.friction_coefficient *
                       (2.0 * p.follower.guide_a_m + p.follower.guide_b_m) / p.follower.guide_b_m;
   d.chain = make_spring_chain(p.spring);

@@ -61,6 +61,11 @@ struct SpringParameters {
   double damping_ratio = 0.01;            // zeta_rs (4.14)
   double initial_compression_m = 0.0127;  // delta_rs (4.7)
   bool surge = true;                      // false: "IRS = 0", massless spring
+  // IRS = 0 only: the share of M_rs carried on the follower. 0, the thesis's:
+  // its Table 6.10 surge-minus-IRS=0 differences (+21.6 N rise max, -21.2 N
+  // return min, ...) are the chain's own inertia, which a lumped M_rs/3
+  // (a continuous spring's kinetic equivalent) would more than cancel.
+  double irs0_lumped_mass_fraction = 0.0;
   SpringDampingSplit damping_split = SpringDampingSplit::stiffness_proportional;
 };
 

@@ -1,6 +1,7 @@
 // Return spring (thesis 4.14, A.3): a three-mass chain between the follower
 // and the ground, or, with surge off ("IRS = 0"), a massless spring acting
-// directly on the follower.
+// directly on the follower, which carries `irs0_lumped_mass_fraction` of M_rs
+// (0 as in the thesis, parameters.h).
 //
 // Chain (A.3): M0 = M_rs/2, K0 = K_rs; M1 = M3 = 8/15 M0, M2 = 4/9 M0;
 // K1 = K4 = 16/5 K0, K2 = K3 = 16/3 K0. y4 (M3) is next to the follower

@@ -5,8 +5,10 @@
 // check silently dropped from the data fails here.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -66,11 +68,11 @@ TEST_CASE("statistical suite: thesis draws against Monte Carlo bands", "[validat
   const Count n = run_suite("statistical");
   // 6.5: 7 x 4; 6.6: 7 x 4; 6.7: 7 x 7; 6.18: 8 x 4; 6.19: 8 x 6; the
   // sensitivity tables 6.9, 6.10, 6.15, 6.16, 6.20-6.28, 6.30, 6.32; and the
-  // ratings of Tables 6.8, 6.11 and 6.17 (3 x 35).
-  CHECK(n.total == 28 + 28 + 49 + 32 + 48 + 477 + 105);
+  // ratings of Tables 6.8, 6.11 and 6.17 (3 x 35); Table 6.10's surge pair (7).
+  CHECK(n.total == 28 + 28 + 49 + 32 + 48 + 477 + 105 + 7);
   // Each explained value carries its explanation in the spec; the count is
   // pinned so that a new one is a decision, not an accident.
-  CHECK(n.explained == 62);
+  CHECK(n.explained == 64);
 }
 
 namespace {
@@ -123,5 +125,39 @@ TEST_CASE("an exception no value needs is a failing check", "[validation]") {
     REQUIRE(checks.size() == 1);
     CHECK(checks[0].passed);
     CHECK(checks[0].tolerance.reason == "wider");
+  }
+}
+
+TEST_CASE("the surge-pair table is the difference of the two cycloidal lines of Table 6.10", "[validation]") {
+  // data/thesis/table_6_10_surge_differences.csv is derived, not typed:
+  // recompute it from the transcription so the two cannot drift apart.
+  const auto rows = [](const std::string& name) {
+    std::ifstream in(std::string(COSCAD_DATA_DIR) + "/thesis/" + name);
+    std::vector<std::vector<std::string>> out;
+    for (std::string line; std::getline(in, line);) {
+      if (line.empty() || line[0] == '#') continue;
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+      out.push_back(cells);
+    }
+    return out;
+  };
+  const auto table = rows("table_6_10.csv");
+  const auto pair = rows("table_6_10_surge_differences.csv");
+  REQUIRE(pair.size() == 2);
+  const auto column = [](const std::vector<std::string>& header, const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const auto row = [&](const std::string& id) {
+    return *std::find_if(table.begin(), table.end(), [&](const auto& r) { return r[0] == id; });
+  };
+  const auto with_surge = row("cycloidal"), without = row("cycloidal_irs0");
+  for (std::size_t i = 2; i < pair[0].size(); ++i) {
+    const std::size_t j = column(table[0], pair[0][i]);
+    REQUIRE(j < table[0].size());
+    INFO(pair[0][i]);
+    // Printed to 0.1: the difference is exact to rounding of that digit.
+    CHECK(std::stod(pair[1][i]) == Approx(std::stod(with_surge[j]) - std::stod(without[j])).margin(1e-9));
   }
 }

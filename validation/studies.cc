@@ -300,6 +300,37 @@ nlohmann::json ratings_study(const Case& c, std::size_t samples) {
           {"basis", one_run ? "one run" : "medians of " + std::to_string(samples) + " realisations"}};
 }
 
+nlohmann::json surge_pairs_study(const Case& c, std::size_t samples) {
+  // The same realisations (count and seed) run with the return-spring chain
+  // and with IRS = 0; per criterion, the percentiles of the paired
+  // differences (surge minus IRS = 0), which the realisation's own spread
+  // does not blur.
+  const std::uint64_t seed = c.lift_error.spec.seed;
+  const std::vector<CriteriaSample>& a = memoised_montecarlo(with(c, {"spring.surge=true"}), samples, seed);
+  const std::vector<CriteriaSample>& b = memoised_montecarlo(with(c, {"spring.surge=false"}), samples, seed);
+  nlohmann::json out = nlohmann::json::object();
+  for (const char* name : {"contact_force_N.rise_min", "contact_force_N.rise_max", "contact_force_N.upper_dwell_max",
+                           "contact_force_N.return_max", "contact_force_N.return_min", "cam_torque_N_m.rise_max",
+                           "cam_torque_N_m.return_min"}) {
+    std::vector<double> d;
+    for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+      const auto x = a[i].find(name), y = b[i].find(name);
+      if (x != a[i].end() && y != b[i].end()) d.push_back(x->second - y->second);
+    }
+    std::sort(d.begin(), d.end());
+    std::string pointer = std::string("/difference/") + name;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    out[nlohmann::json::json_pointer(pointer)] =
+        d.empty() ? nlohmann::json(nullptr)
+                  : nlohmann::json{{"p2.5", percentile_sorted(d, 2.5)},
+                                   {"p50", percentile_sorted(d, 50.0)},
+                                   {"p97.5", percentile_sorted(d, 97.5)},
+                                   {"pairs", d.size()}};
+  }
+  out["realisations"] = samples;
+  return out;
+}
+
 nlohmann::json run_study(const std::string& name, const Case& c, std::size_t samples) {
   if (name == "ratings") return ratings_study(c, samples);
   if (name == "jump_speed") return jump_speed_study(c);
@@ -309,7 +340,9 @@ nlohmann::json run_study(const std::string& name, const Case& c, std::size_t sam
   if (name == "convergence") return convergence_study(c);
   if (name == "step_table") return step_table_study(c);
   if (name == "ringing") return ringing_study(c);
-  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff", "'" + name + "'");
+  if (name == "surge_pairs") return surge_pairs_study(c, samples);
+  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs",
+                    "'" + name + "'");
 }
 
 }  // namespace coscad

@@ -17,6 +17,9 @@
 //   ringing      frequency of the residual vibration on the upper dwell of
 //                the case, by zero crossings: follower acceleration and cam
 //                speed, beside the modal and torsional closed forms
+//   surge_pairs  the case's realisations with spring.surge true and false:
+//                percentiles of the paired differences of the contact forces
+//                and cam torques ("difference.contact_force_N.rise_max", ...)
 #pragma once
 
 #include <string>
