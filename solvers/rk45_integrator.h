@@ -174,7 +174,7 @@ struct Rk45Stats : SolverStats {
   std::size_t initial_step_probes = 0;         // rhs calls only for the first step size (0 or 1)
   std::size_t restarts = 0;                    // rhs calls without FSAL: t0 and each event time
   std::size_t events_located = 0;              // on_event calls
-  std::size_t event_function_evaluations = 0;  // EventFunctions::values calls
+  std::size_t event_function_evaluations = 0;  // step ends and root-search points where g was evaluated
   bool stopped_by_event = false;
   double t_final = 0.0;  // time of the returned state (t_end, or the stopping event time)
 };
@@ -187,6 +187,18 @@ concept EventFunctions = requires(const E& e, double t, std::span<const double> 
                                   std::span<double> g) {
   { e.count() } -> std::convertible_to<std::size_t>;
   e.values(t, x, g);
+};
+
+// A system that is its own event functions may also provide
+// rhs_and_values(t, x, dxdt, g): rhs(t, x, dxdt) and values(t, x, g) in one
+// call, with exactly their results. When the events passed to integrate() are
+// the system object itself, the integrator evaluates the last stage of each
+// trial step (t_next, x_new, the FSAL point) that way instead of calling
+// values() again on the accepted step's end.
+template <class S>
+concept RhsWithEventValues = requires(const S& s, double t, std::span<const double> x,
+                                      std::span<double> dxdt, std::span<double> g) {
+  s.rhs_and_values(t, x, dxdt, g);
 };
 
 // Wraps a callable f(t, x, g) filling `count` values as EventFunctions.
@@ -354,6 +366,12 @@ class Rk45Integrator {
 
     Work w(n, events.count());
     Rk45Stats stats;
+    // The system as its own event functions: g at each step end comes with the FSAL stage.
+    bool fused_events = false;
+    if constexpr (std::is_same_v<System, Events> && RhsWithEventValues<System>) {
+      fused_events = static_cast<const void*>(&system) == static_cast<const void*>(&events) &&
+                     !w.g_new.empty();
+    }
     double t = t0;
     system.rhs(t, std::span<const double>(x), std::span<double>(w.k[0]));
     ++stats.rhs_evaluations;
@@ -407,7 +425,8 @@ class Rk45Integrator {
         t_next = (t + (1.0 + kLastStepStretch) * h >= t_end) ? t_end : t + h;
       }
       const double h_step = t_next - t;
-      const double err = attempt_step(system, t, h_step, t_next, x, w);
+      const double err = attempt_step(system, t, h_step, t_next, x, w,
+                                      fused_events ? w.g_new.data() : nullptr);
       stats.rhs_evaluations += kStagesPerStep;
 
       double h_new = h_step;
@@ -426,12 +445,27 @@ class Rk45Integrator {
       }
       ++stats.steps;
       ++segment_k;
-      dense.assign(t, t_next, x, w.x_new, w.k);
-      on_step(std::as_const(dense));
+      // The dense output of the step is built only when something reads it
+      // (on_step, an output time in the step, an event); it is the same
+      // whenever it is built.
+      bool dense_ready = false;
+      auto ensure_dense = [&] {
+        if (dense_ready) return;
+        dense.assign(t, t_next, x, w.x_new, w.k);
+        dense_ready = true;
+      };
+      if constexpr (!std::is_same_v<std::decay_t<OnStep>, rk45_detail::IgnoreStep>) {
+        ensure_dense();
+        on_step(std::as_const(dense));
+      }
 
       bool event_fired = false;
       if (m > 0) {
-        eval_events(events, t_next, w.x_new, w.g_new, stats);
+        if (fused_events) {
+          ++stats.event_function_evaluations;  // computed with the last stage
+        } else {
+          eval_events(events, t_next, w.x_new, w.g_new, stats);
+        }
         const double tol = event_time_tolerance(t, t_next);
         double t_star = t_next;
         std::size_t k_star = m;
@@ -439,6 +473,7 @@ class Rk45Integrator {
         for (std::size_t j = 0; j < m; ++j) {
           located[j] = kNotTriggered;
           if (sign_ref[j] == 0 || w.g_new[j] * sign_ref[j] >= 0.0) continue;
+          ensure_dense();
           located[j] =
               locate_event(events, j, sign_ref[j], dense, w.g_old[j], w.g_new[j], tol, w, stats);
           if (k_star == m || located[j] < t_star) {
@@ -487,6 +522,7 @@ class Rk45Integrator {
         }
       }
       if (!event_fired) {
+        if (next_out < output_times.size() && output_times[next_out] <= t_next) ensure_dense();
         report(observer, output_times, next_out, t_next, dense, w.x_out);
         t = t_next;
         std::copy(w.x_new.begin(), w.x_new.end(), x.begin());
@@ -651,44 +687,92 @@ class Rk45Integrator {
     return std::sqrt(sum / static_cast<double>(x.size()));
   }
 
-  // One trial step: stages 2..7 into w.k[1..6], the 5th-order state into
-  // w.x_new; returns the scaled error norm. Throws on a non-finite value.
-  template <OdeSystem System>
-  double attempt_step(const System& system, double t, double h, double t_next,
-                      std::span<const double> x, Work& w) const {
+  // Row of the tableau: a[Row] for Row = 1..6, e (the error weights) for kErrorRow.
+  static constexpr int kErrorRow = -1;
+  template <int Row>
+  static constexpr double coefficient(std::size_t j) {
+    if constexpr (Row == kErrorRow) {
+      return Dopri5Tableau::e[j];
+    } else {
+      return Dopri5Tableau::a[Row][j];
+    }
+  }
+  template <int Row, std::size_t J>
+  static void add_term(double& sum, const double* const* k, std::size_t q) {
+    if constexpr (coefficient<Row>(J) != 0.0) sum += coefficient<Row>(J) * k[J][q];
+  }
+  // sum_j coefficient(j) k_j[q] over the nonzero coefficients, in ascending
+  // j from 0.0: the same sum as over every j (a zero coefficient adds a zero
+  // to a sum that starts at +0.0, which changes no bit of it; the stage
+  // derivatives are finite).
+  template <int Row, std::size_t... J>
+  static double weighted_sum(const double* const* k, std::size_t q, std::index_sequence<J...>) {
+    double sum = 0.0;
+    (add_term<Row, J>(sum, k, q), ...);
+    return sum;
+  }
+
+  // Stage I (1..6) of a trial step: its state x + h sum_j a_Ij k_j, then
+  // k_I = f(t_I, state); the last stage's state is the 5th-order x_new and,
+  // when g is not null, the event functions at (t_next, x_new) come with it.
+  template <int I, OdeSystem System>
+  static void stage(const System& system, double t, double h, double t_next,
+                    std::span<const double> x, Work& w, double* const* k, double* g) {
     using T = Dopri5Tableau;
+    constexpr bool last = I == T::kStages - 1;
     const std::size_t n = x.size();
-    for (int i = 1; i < T::kStages; ++i) {
-      std::vector<double>& xs = (i == T::kStages - 1) ? w.x_new : w.xs;
+    double* xs = last ? w.x_new.data() : w.xs.data();
+    const double* x0 = x.data();
+    for (std::size_t q = 0; q < n; ++q) {
+      xs[q] = x0[q] + h * weighted_sum<I>(k, q, std::make_index_sequence<I>{});
+    }
+    if constexpr (last) {
       for (std::size_t q = 0; q < n; ++q) {
-        double sum = 0.0;
-        for (int j = 0; j < i; ++j) sum += T::a[i][j] * w.k[j][q];
-        xs[q] = x[q] + h * sum;
-      }
-      if (i == T::kStages - 1) {
-        for (std::size_t q = 0; q < n; ++q) {
-          if (std::isfinite(xs[q])) continue;
-          throw std::runtime_error("Rk45Integrator: non-finite state x[" + std::to_string(q) +
-                                   "] = " + rk45_detail::format_value(xs[q]) +
-                                   " in the step from t = " + rk45_detail::format_value(t) +
-                                   " (h = " + rk45_detail::format_value(h) +
-                                   "); last good values at t = " + rk45_detail::format_value(t) +
-                                   ": x = " + rk45_detail::format_state(x));
-        }
-      }
-      // Stages with c = 1 are evaluated at t_next itself, so FSAL sees the exact end time.
-      const double ti = (T::c[i] == 1.0) ? t_next : t + T::c[i] * h;
-      system.rhs(ti, std::span<const double>(xs), std::span<double>(w.k[i]));
-      if (!rk45_detail::all_finite(w.k[i])) {
-        const std::string where = "at stage " + std::to_string(i + 1) +
-                                  " of the step from t = " + rk45_detail::format_value(t);
-        check_derivative(w.k[i], where.c_str(), ti, h, x);
+        if (std::isfinite(xs[q])) continue;
+        throw std::runtime_error("Rk45Integrator: non-finite state x[" + std::to_string(q) +
+                                 "] = " + rk45_detail::format_value(xs[q]) +
+                                 " in the step from t = " + rk45_detail::format_value(t) +
+                                 " (h = " + rk45_detail::format_value(h) +
+                                 "); last good values at t = " + rk45_detail::format_value(t) +
+                                 ": x = " + rk45_detail::format_state(x));
       }
     }
+    // Stages with c = 1 are evaluated at t_next itself, so FSAL sees the exact end time.
+    const double ti = (T::c[I] == 1.0) ? t_next : t + T::c[I] * h;
+    const std::span<const double> state(xs, n);
+    const std::span<double> derivative(k[I], n);
+    if constexpr (last && RhsWithEventValues<System>) {
+      if (g) {
+        system.rhs_and_values(ti, state, derivative, std::span<double>(g, w.g_new.size()));
+      } else {
+        system.rhs(ti, state, derivative);
+      }
+    } else {
+      system.rhs(ti, state, derivative);
+    }
+    if (!rk45_detail::all_finite(derivative)) {
+      const std::string where = "at stage " + std::to_string(I + 1) +
+                                " of the step from t = " + rk45_detail::format_value(t);
+      check_derivative(derivative, where.c_str(), ti, h, x);
+    }
+  }
+
+  // One trial step: stages 2..7 into w.k[1..6], the 5th-order state into
+  // w.x_new (and, with g, the event functions there into g); returns the
+  // scaled error norm. Throws on a non-finite value.
+  template <OdeSystem System>
+  double attempt_step(const System& system, double t, double h, double t_next,
+                      std::span<const double> x, Work& w, double* g) const {
+    using T = Dopri5Tableau;
+    const std::size_t n = x.size();
+    double* const k[T::kStages] = {w.k[0].data(), w.k[1].data(), w.k[2].data(), w.k[3].data(),
+                                   w.k[4].data(), w.k[5].data(), w.k[6].data()};
+    [&]<int... I>(std::integer_sequence<int, I...>) {
+      (stage<I + 1>(system, t, h, t_next, x, w, k, g), ...);
+    }(std::make_integer_sequence<int, T::kStages - 1>{});
+    double* err = w.xs.data();
     for (std::size_t q = 0; q < n; ++q) {
-      double sum = 0.0;
-      for (int j = 0; j < T::kStages; ++j) sum += T::e[j] * w.k[j][q];
-      w.xs[q] = h * sum;
+      err[q] = h * weighted_sum<kErrorRow>(k, q, std::make_index_sequence<T::kStages>{});
     }
     return error_norm(x, w.x_new, w.xs);
   }
