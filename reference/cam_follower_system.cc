@@ -13,6 +13,7 @@ CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p,
       program_(std::make_shared<CamProgram>(p.program)),
       dof_(p.spring.surge ? 7 : 4) {
   lift_ = lift ? std::move(lift) : program_;
+  ideal_lift_ = lift_ == program_;
   breaks_ = lift_->acceleration_discontinuities();
   std::sort(breaks_.begin(), breaks_.end());
   DerivedProperties& d = derived_;
@@ -20,7 +21,8 @@ CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p,
   d.geometry = make_cam_geometry(p.cam);
   d.contact = {d.geometry.roller_radius_m, p.cam.thickness_m, p.cam.contact_eta_m2_per_N,
                p.cam.contact_radius_cap_m};
-  d.contact_stiffness_base_N_per_m = contact_stiffness(d.contact, d.geometry.base_radius_m);
+  stiffness_ = ContactStiffness(d.contact);
+  d.contact_stiffness_base_N_per_m = stiffness_(d.geometry.base_radius_m);
   d.preload_N = preload(p.follower.stiffness_N_per_m, d.contact_stiffness_base_N_per_m,
                         p.camshaft.transverse_stiffness_N_per_m, p.spring.stiffness_N_per_m,
                         p.spring.initial_compression_m);
@@ -45,29 +47,64 @@ std::vector<double> CamFollowerSystem::initial_state() const {
 }
 
 void CamFollowerSystem::rhs(double t, std::span<const double> x, std::span<double> dxdt) const {
-  evaluate(t, x, dxdt, nullptr);
+  ContactState contact;
+  Forces forces;
+  evaluate(t, x, dxdt, contact, forces);
+}
+
+void CamFollowerSystem::rhs_and_values(double t, std::span<const double> x, std::span<double> dxdt,
+                                       std::span<double> g) const {
+  ContactState contact;
+  Forces forces;
+  evaluate(t, x, dxdt, contact, forces);
+  event_values(contact, x, g);
 }
 
 SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) const {
-  SystemSample s{};
   double dx[14];
-  evaluate(t, x, std::span<double>(dx, size()), &s);
+  ContactState contact;
+  Forces f;
+  evaluate(t, x, std::span<double>(dx, size()), contact, f);
+  const double theta = x[0];
+  const double w = derived_.omega_rad_per_s;
+  // The ideal program's values at theta: the machined lift's own when there
+  // is no lift error.
+  const LiftValues ideal = ideal_lift_ ? contact.lift : program_->at(theta);
+  SystemSample s{};
+  s.time_s = t;
+  s.cam_angle_rad = theta;
+  s.cam_speed_rad_per_s = x[dof_];
+  s.segment = program_->segment_index(theta);
+  s.theoretical_accel_m_per_s2 = ideal.d2s * w * w;
+  s.lift_m = contact.lift.s;
+  s.ideal_lift_m = ideal.s;
+  s.follower_accel_m_per_s2 = f.follower_accel_m_per_s2;
+  s.vertical_force_N = f.vertical_N;
+  s.contact_force_N = f.vertical_N / std::sqrt(contact.cos2_phi);  // F_c = F_v / cos(phi) (4.5)
+  s.pressure_angle_rad = std::atan(contact.tan_phi);
+  s.cam_torque_N_m = f.torque_N_m;
+  s.contact_stiffness_N_per_m = contact.stiffness_N_per_m;
+  s.friction_force_N = f.friction_N;
   return s;
 }
 
 CamFollowerSystem::ContactState CamFollowerSystem::contact_at(double theta, double y1, double y2) const {
   const DerivedProperties& d = derived_;
   ContactState c;
-  c.lift = lift_->at(theta);
+  c.lift = lift_at(theta);
   c.tan_phi = (c.lift.ds - d.geometry.offset_m) / (d.geometry.y0_m + c.lift.s);
   c.cos2_phi = 1.0 / (1.0 + c.tan_phi * c.tan_phi);
-  c.stiffness_N_per_m = contact_stiffness(d.contact, profile_curvature_radius(d.geometry, c.lift));
+  c.stiffness_N_per_m = stiffness_(profile_curvature_radius(d.geometry, c.lift));
   c.unclamped_force_N = c.stiffness_N_per_m * c.cos2_phi * (c.lift.s + y1 - y2) + d.preload_N;
   return c;
 }
 
 void CamFollowerSystem::values(double, std::span<const double> x, std::span<double> g) const {
-  const ContactState c = contact_at(x[0], x[1], x[2]);
+  event_values(contact_at(x[0], x[1], x[2]), x, g);
+}
+
+void CamFollowerSystem::event_values(const ContactState& c, std::span<const double> x,
+                                     std::span<double> g) const {
   g[kContactEvent] = c.unclamped_force_N;
   // The friction force is C_cb F_v |tan phi| sgn(y3'): weighting y3' by
   // |tan phi| keeps the sign changes that reverse a friction force and none
@@ -95,7 +132,7 @@ void CamFollowerSystem::values(double, std::span<const double> x, std::span<doub
 }
 
 void CamFollowerSystem::evaluate(double t, std::span<const double> x, std::span<double> dx,
-                                 SystemSample* out) const {
+                                 ContactState& contact, Forces& out) const {
   const DerivedProperties& d = derived_;
   const CamshaftParameters& cs = params_.camshaft;
   const FollowerParameters& fp = params_.follower;
@@ -106,14 +143,12 @@ void CamFollowerSystem::evaluate(double t, std::span<const double> x, std::span<
   const double theta = q[0], y1 = q[1], y2 = q[2], y3 = q[3];
   const double w_c = v[0], v1 = v[1], v2 = v[2], v3 = v[3];
 
-  // Contact (4.4, 4.5, 4.8-4.11) with the clamp that models jump.
-  const ContactState contact = contact_at(theta, y1, y2);
+  // Contact (4.4, 4.8-4.11) with the clamp that models jump.
+  contact = contact_at(theta, y1, y2);
   const LiftValues& lift = contact.lift;
   const double tan_phi = contact.tan_phi;
-  const double kh = contact.stiffness_N_per_m;
   const double fp_static = d.preload_N;
   const double fv = std::max(0.0, contact.unclamped_force_N);
-  const double fc = fv / std::sqrt(contact.cos2_phi);
 
   // Coulomb friction at the guide, opposing the follower velocity (4.15-4.17);
   // F_c |sin phi| = F_v |tan phi|.
@@ -160,24 +195,10 @@ void CamFollowerSystem::evaluate(double t, std::span<const double> x, std::span<
   dx[n + 2] = y2_acc;
   dx[n + 3] = y3_acc;
 
-  if (out) {
-    const std::size_t seg = program_->segment_index(theta);
-    out->time_s = t;
-    out->cam_angle_rad = theta;
-    out->cam_speed_rad_per_s = w_c;
-    out->segment = seg;
-    const LiftValues ideal = program_->at(theta);
-    out->theoretical_accel_m_per_s2 = ideal.d2s * w * w;
-    out->lift_m = lift.s;
-    out->ideal_lift_m = ideal.s;
-    out->follower_accel_m_per_s2 = y3_acc;
-    out->vertical_force_N = fv;
-    out->contact_force_N = fc;
-    out->pressure_angle_rad = std::atan(tan_phi);
-    out->cam_torque_N_m = torque;
-    out->contact_stiffness_N_per_m = kh;
-    out->friction_force_N = friction;
-  }
+  out.vertical_N = fv;
+  out.friction_N = friction;
+  out.torque_N_m = torque;
+  out.follower_accel_m_per_s2 = y3_acc;
 }
 
 }  // namespace coscad

@@ -111,6 +111,10 @@ class CamFollowerSystem {
   static constexpr std::size_t kLiftDiscontinuityEvent = 2;
   std::size_t count() const { return breaks_.empty() ? 2 : 3; }
   void values(double t, std::span<const double> x, std::span<double> g) const;
+  // rhs(t, x, dxdt) and values(t, x, g) in one evaluation of the contact
+  // (the integrators' FSAL point), with exactly their results.
+  void rhs_and_values(double t, std::span<const double> x, std::span<double> dxdt,
+                      std::span<double> g) const;
 
   const CamFollowerParameters& parameters() const { return params_; }
   const DerivedProperties& derived() const { return derived_; }
@@ -118,8 +122,6 @@ class CamFollowerSystem {
   const LiftProfile& lift() const { return *lift_; }
 
  private:
-  void evaluate(double t, std::span<const double> x, std::span<double> dxdt,
-                SystemSample* out) const;
   // The contact at cam angle theta with shaft and roller at y1, y2.
   struct ContactState {
     LiftValues lift;
@@ -128,13 +130,31 @@ class CamFollowerSystem {
     double stiffness_N_per_m;  // K_h
     double unclamped_force_N;  // g0 = K_h cos^2(phi) (s + y1 - y2) + F_p
   };
+  // What the equations found besides dx/dt (for the samples).
+  struct Forces {
+    double vertical_N;               // F_v
+    double friction_N;               // F_cb, signed
+    double torque_N_m;               // T_c
+    double follower_accel_m_per_s2;  // y3''
+  };
+  // The equations at (t, x): dx/dt into dxdt, the contact they used into
+  // `contact` and the forces into `forces`.
+  void evaluate(double t, std::span<const double> x, std::span<double> dxdt,
+                ContactState& contact, Forces& forces) const;
   ContactState contact_at(double theta, double y1, double y2) const;
+  LiftValues lift_at(double theta) const {
+    return ideal_lift_ ? program_->at(theta) : lift_->at(theta);
+  }
+  // g of values() from the contact at x.
+  void event_values(const ContactState& c, std::span<const double> x, std::span<double> g) const;
 
   CamFollowerParameters params_;
   std::shared_ptr<const CamProgram> program_;
   std::shared_ptr<const LiftProfile> lift_;
+  bool ideal_lift_;             // lift_ is program_: call it without the virtual dispatch
   std::vector<double> breaks_;  // acceleration steps of the lift [rad]
   DerivedProperties derived_;
+  ContactStiffness stiffness_;  // K_h(R_c) of derived_.contact
   std::size_t dof_;
 };
 

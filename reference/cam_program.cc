@@ -13,8 +13,8 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 }  // namespace
 
-double wrap_angle(double theta) {
-  if (theta >= 0.0 && theta < kTwoPi) return theta;  // the common case: no division
+double wrap_angle_slow(double theta) {
+  if (theta >= 0.0 && theta < kTwoPi) return theta;
   // floor is far cheaper than fmod; the reduction is exact to rounding of
   // the product (1e-16 rad for the few cycles simulated).
   double w = theta - kTwoPi * std::floor(theta / kTwoPi);
@@ -81,15 +81,14 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     throw_input_error("program.segment", "a closed program (total rise = total return)",
                       "final lift " + format_number(level) + " m");
   }
+  for (const Segment& seg : segments_) {
+    const double beta = seg.end_rad - seg.start_rad;
+    const double h = seg.kind == SegmentKind::rise ? seg.travel_m : -seg.travel_m;
+    pieces_.push_back({seg.end_rad, seg.start_rad, beta, beta * beta, beta * beta * beta, h,
+                       seg.start_level_m, seg.law.get()});
+  }
 }
 
-std::size_t CamProgram::segment_index(double theta) const {
-  const double w = wrap_angle(theta);
-  for (std::size_t i = 0; i + 1 < segments_.size(); ++i) {
-    if (w < segments_[i].end_rad) return i;
-  }
-  return segments_.size() - 1;
-}
 
 bool CamProgram::is_upper_dwell(std::size_t index) const {
   const Segment& s = segments_[index];
@@ -117,19 +116,6 @@ std::vector<double> CamProgram::acceleration_discontinuities() const {
     (void)sign;
   }
   return out;
-}
-
-LiftValues CamProgram::at(double theta) const {
-  const double w = wrap_angle(theta);
-  const Segment& seg = segments_[segment_index(w)];
-  if (seg.kind == SegmentKind::dwell) return {seg.start_level_m, 0.0, 0.0, 0.0};
-  const double beta = seg.end_rad - seg.start_rad;
-  const double u = std::clamp((w - seg.start_rad) / beta, 0.0, 1.0);
-  const MotionValues m = seg.law->at(u);
-  const double sign = seg.kind == SegmentKind::rise ? 1.0 : -1.0;
-  const double h = sign * seg.travel_m;
-  return {seg.start_level_m + h * m.s, h * m.v / beta, h * m.a / (beta * beta),
-          h * m.j / (beta * beta * beta)};
 }
 
 }  // namespace coscad

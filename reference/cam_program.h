@@ -49,11 +49,11 @@ class CamProgram final : public LiftProfile {
   // travels, closure, lift never below the base circle); throws InputError.
   explicit CamProgram(const ProgramSpec& spec);
 
-  LiftValues at(double theta_rad) const override;
+  LiftValues at(double theta_rad) const override;  // inline below
   // Segment ends where the acceleration differs on the two sides, and the
   // laws' interior steps.
   std::vector<double> acceleration_discontinuities() const override;
-  std::size_t segment_index(double theta_rad) const;
+  std::size_t segment_index(double theta_rad) const;  // inline below
   const std::vector<Segment>& segments() const { return segments_; }
   double max_level_m() const { return max_level_; }
   // A dwell held at the highest level of the program (the "upper dwell" of
@@ -61,8 +61,48 @@ class CamProgram final : public LiftProfile {
   bool is_upper_dwell(std::size_t index) const;
 
  private:
+  // What at() reads of a segment, precomputed from it (the same values the
+  // expressions below would compute from the Segment each time).
+  struct Piece {
+    double end_rad;
+    double start_rad;
+    double beta;    // end_rad - start_rad
+    double beta2;   // beta * beta
+    double beta3;   // beta * beta * beta
+    double h;       // +travel for a rise, -travel for a return
+    double start_level_m;
+    const MotionLaw* law;  // null for a dwell
+  };
+  std::size_t piece_index(double w) const;  // w in [0, 2 pi)
+
   std::vector<Segment> segments_;
+  std::vector<Piece> pieces_;
   double max_level_ = 0.0;
 };
+
+// The lift evaluation is the model's innermost call: inline, and reading
+// the precomputed pieces.
+inline std::size_t CamProgram::piece_index(double w) const {
+  const std::size_t last = pieces_.size() - 1;
+  for (std::size_t i = 0; i < last; ++i) {
+    if (w < pieces_[i].end_rad) return i;
+  }
+  return last;
+}
+
+inline std::size_t CamProgram::segment_index(double theta) const {
+  return piece_index(wrap_angle(theta));
+}
+
+inline LiftValues CamProgram::at(double theta) const {
+  const double w = wrap_angle(theta);
+  const Piece& p = pieces_[piece_index(w)];
+  if (!p.law) return {p.start_level_m, 0.0, 0.0, 0.0};
+  const double u_raw = (w - p.start_rad) / p.beta;
+  const double u = u_raw < 0.0 ? 0.0 : (1.0 < u_raw ? 1.0 : u_raw);  // std::clamp(u_raw, 0, 1)
+  const MotionValues m = p.law->at(u);
+  return {p.start_level_m + p.h * m.s, p.h * m.v / p.beta, p.h * m.a / p.beta2,
+          p.h * m.j / p.beta3};
+}
 
 }  // namespace coscad

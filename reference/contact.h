@@ -22,6 +22,23 @@ struct ContactSpec {
 // sqrt(4/pi) and 2/pi, kept to reproduce its numbers.
 double contact_stiffness(const ContactSpec& spec, double cam_radius_m);
 
+// contact_stiffness for one spec, with the factors that depend on the spec
+// alone multiplied out once (in the order the formula evaluates them, so the
+// result is the same to the bit).
+class ContactStiffness {
+ public:
+  ContactStiffness() = default;
+  explicit ContactStiffness(const ContactSpec& spec);
+  double operator()(double cam_radius_m) const;
+
+ private:
+  double inverse_r1_ = 0.0;    // 1/R1
+  double four_r1_ = 0.0;       // 4 R1
+  double b2_per_r_ = 0.0;      // 1.13^2 (P/l) 2 eta
+  double delta_scale_ = 0.0;   // 0.638 (P/l) eta
+  double radius_cap_m_ = 0.0;
+};
+
 // Return-spring preload (4.6, 4.7): K_eq is K_f, K_h and K_vs in series and
 // F_p = K_eq K_rs delta_rs / (K_eq + K_rs) [N].
 double preload(double follower_stiffness_N_per_m, double contact_stiffness_N_per_m,

@@ -3,6 +3,7 @@
 // machined lift. The dynamics (cam_follower_system.h) only need this view.
 #pragma once
 
+#include <numbers>
 #include <vector>
 
 namespace coscad {
@@ -28,6 +29,11 @@ class LiftProfile {
 };
 
 // theta reduced to [0, 2 pi).
-double wrap_angle(double theta_rad);
+double wrap_angle_slow(double theta_rad);  // any theta; wrap_angle's general case
+inline double wrap_angle(double theta_rad) {
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  if (theta_rad >= 0.0 && theta_rad < two_pi) return theta_rad;  // the common case: no division
+  return wrap_angle_slow(theta_rad);
+}
 
 }  // namespace coscad
