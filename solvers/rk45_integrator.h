@@ -698,18 +698,33 @@ class Rk45Integrator {
     }
   }
   template <int Row, std::size_t J>
-  static void add_term(double& sum, const double* const* k, std::size_t q) {
-    if constexpr (coefficient<Row>(J) != 0.0) sum += coefficient<Row>(J) * k[J][q];
+  static void add_term(double& sum, double kjq) {
+    if constexpr (coefficient<Row>(J) != 0.0) sum += coefficient<Row>(J) * kjq;
   }
-  // sum_j coefficient(j) k_j[q] over the nonzero coefficients, in ascending
-  // j from 0.0: the same sum as over every j (a zero coefficient adds a zero
-  // to a sum that starts at +0.0, which changes no bit of it; the stage
-  // derivatives are finite).
-  template <int Row, std::size_t... J>
-  static double weighted_sum(const double* const* k, std::size_t q, std::index_sequence<J...>) {
-    double sum = 0.0;
-    (add_term<Row, J>(sum, k, q), ...);
-    return sum;
+  template <std::size_t>
+  using StageDerivative = const double* __restrict;
+  // out[q] = base[q] + h sum_j coefficient(j) k_j[q] for q < n (no base: h
+  // times the sum), the sum over the nonzero coefficients in ascending j from
+  // 0.0: the same sum as over every j (a zero coefficient adds a zero to a
+  // sum that starts at +0.0, which changes no bit of it; the stage
+  // derivatives are finite). out, base and the k_j are distinct buffers.
+  template <int Row, bool WithBase, std::size_t... J>
+  static void combine_rows(double* __restrict out, const double* __restrict base, double h,
+                           std::size_t n, StageDerivative<J>... kj) {
+    for (std::size_t q = 0; q < n; ++q) {
+      double sum = 0.0;
+      (add_term<Row, J>(sum, kj[q]), ...);
+      if constexpr (WithBase) {
+        out[q] = base[q] + h * sum;
+      } else {
+        out[q] = h * sum;
+      }
+    }
+  }
+  template <int Row, bool WithBase, std::size_t... J>
+  static void combine(double* out, const double* base, double h, std::size_t n,
+                      const double* const* k, std::index_sequence<J...>) {
+    combine_rows<Row, WithBase, J...>(out, base, h, n, k[J]...);
   }
 
   // Stage I (1..6) of a trial step: its state x + h sum_j a_Ij k_j, then
@@ -722,10 +737,7 @@ class Rk45Integrator {
     constexpr bool last = I == T::kStages - 1;
     const std::size_t n = x.size();
     double* xs = last ? w.x_new.data() : w.xs.data();
-    const double* x0 = x.data();
-    for (std::size_t q = 0; q < n; ++q) {
-      xs[q] = x0[q] + h * weighted_sum<I>(k, q, std::make_index_sequence<I>{});
-    }
+    combine<I, true>(xs, x.data(), h, n, k, std::make_index_sequence<I>{});
     if constexpr (last) {
       for (std::size_t q = 0; q < n; ++q) {
         if (std::isfinite(xs[q])) continue;
@@ -770,10 +782,8 @@ class Rk45Integrator {
     [&]<int... I>(std::integer_sequence<int, I...>) {
       (stage<I + 1>(system, t, h, t_next, x, w, k, g), ...);
     }(std::make_integer_sequence<int, T::kStages - 1>{});
-    double* err = w.xs.data();
-    for (std::size_t q = 0; q < n; ++q) {
-      err[q] = h * weighted_sum<kErrorRow>(k, q, std::make_index_sequence<T::kStages>{});
-    }
+    combine<kErrorRow, false>(w.xs.data(), nullptr, h, n, k,
+                              std::make_index_sequence<T::kStages>{});
     return error_norm(x, w.x_new, w.xs);
   }
 
