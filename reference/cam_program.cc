@@ -13,7 +13,7 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 }  // namespace
 
-double wrap_angle_slow(double theta) {
+double wrap_angle_general(double theta) {
   if (theta >= 0.0 && theta < kTwoPi) return theta;
   // floor is far cheaper than fmod; the reduction is exact to rounding of
   // the product (1e-16 rad for the few cycles simulated).

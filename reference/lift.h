@@ -29,11 +29,24 @@ class LiftProfile {
 };
 
 // theta reduced to [0, 2 pi).
-double wrap_angle_slow(double theta_rad);  // any theta; wrap_angle's general case
+double wrap_angle_general(double theta_rad);  // any theta; wrap_angle's general case
 inline double wrap_angle(double theta_rad) {
   constexpr double two_pi = 2.0 * std::numbers::pi;
-  if (theta_rad >= 0.0 && theta_rad < two_pi) return theta_rad;  // the common case: no division
-  return wrap_angle_slow(theta_rad);
+  if (theta_rad >= 0.0 && theta_rad < two_pi) return theta_rad;  // the first turn: no work
+  // Later turns (up to 1e6): the general case's k = floor(theta / 2 pi) read
+  // off a product with 1/(2 pi) and a truncation, when theta is not within
+  // 1e-6 of a turn of a multiple of 2 pi (the two quotients differ by less
+  // than 1e-9 there, so both floors are k); theta - 2 pi k is then the
+  // general case's result to the bit, without its division and floor.
+  constexpr double kFastTurns = 1e6;
+  constexpr double kMargin = 1e-6;
+  if (theta_rad > 0.0 && theta_rad < kFastTurns * two_pi) {
+    const double q = theta_rad * (1.0 / two_pi);
+    const double k = static_cast<double>(static_cast<long long>(q));  // floor of q > 0
+    const double f = q - k;
+    if (f > kMargin && f < 1.0 - kMargin) return theta_rad - two_pi * k;
+  }
+  return wrap_angle_general(theta_rad);
 }
 
 }  // namespace coscad

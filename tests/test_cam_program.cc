@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 #include <numbers>
 
 #include "reference/cam_program.h"
@@ -96,4 +97,35 @@ TEST_CASE("programs that do not cover 0-360 degrees or do not close are rejected
   REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::rise, 180, "", 0}, {SegmentKind::fall, 360, "", 0}}, "cubic")),
                       Catch::Contains("program.segment[1].motion: expected one of") &&
                           Catch::Contains("got 'cubic'"));
+}
+
+TEST_CASE("wrap_angle's shortcut for later turns gives the general reduction's bits", "[program]") {
+  // The inline shortcut (a product with 1/(2 pi) and a truncation) must pick
+  // the same turn as the general case's floor(theta / 2 pi): compared bit for
+  // bit over many turns, at and next to every multiple of 2 pi, and on a
+  // fine sweep of the cam angles a few-cycle simulation visits.
+  constexpr double two_pi = 2.0 * std::numbers::pi;
+  auto same = [](double theta) {
+    const double a = wrap_angle(theta), b = wrap_angle_general(theta);
+    INFO("theta = " << theta);
+    CHECK(std::memcmp(&a, &b, sizeof a) == 0);
+  };
+  for (int turn = 0; turn <= 1000; ++turn) {
+    const double m = two_pi * turn;
+    same(m);
+    double below = m, above = m;
+    for (int ulp = 0; ulp < 64; ++ulp) {
+      below = std::nextafter(below, 0.0);
+      above = std::nextafter(above, 1e300);
+      same(below);
+      same(above);
+    }
+    same(m * (1.0 + 1e-6));
+    same(m * (1.0 - 1e-6));
+  }
+  for (int k = 0; k < 200000; ++k) same(1e-4 * k);  // 0-20 rad: three cam cycles
+  same(1e6 * two_pi);
+  same(1e6 * two_pi + 1.0);
+  same(-1.0);
+  same(-two_pi);
 }
