@@ -88,7 +88,7 @@ SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) cons
   return s;
 }
 
-CamFollowerSystem::ContactState CamFollowerSystem::contact_at(double theta, double y1, double y2) const {
+inline CamFollowerSystem::ContactState CamFollowerSystem::contact_at(double theta, double y1, double y2) const {
   const DerivedProperties& d = derived_;
   ContactState c;
   c.lift = lift_at(theta);

@@ -1,6 +1,8 @@
 // Cam-roller line contact (thesis 4.4.3, 4.4.4).
 #pragma once
 
+#include <cmath>
+
 namespace coscad {
 
 struct ContactSpec {
@@ -38,6 +40,20 @@ class ContactStiffness {
   double delta_scale_ = 0.0;   // 0.638 (P/l) eta
   double radius_cap_m_ = 0.0;
 };
+
+// K_h is evaluated in every right-hand side: inline.
+inline double ContactStiffness::operator()(double r2) const {
+  const double inverse_r = inverse_r1_ + (std::isinf(r2) ? 0.0 : 1.0 / r2);
+  // A concave profile tighter than the roller (R2 in (-R1, 0)) cannot carry
+  // the roller at all; R stays positive for every admissible profile.
+  const double r = 1.0 / inverse_r;
+  // b^2 = 1.13^2 (P/l) 2 eta R (4.8); the two logarithms of (4.9) are taken
+  // as one, ln(2 R1/b) + ln(2 R2'/b) = ln(4 R1 R2' / b^2): one log, no sqrt.
+  const double b2 = b2_per_r_ * std::abs(r);
+  const double r2_log = (r2 > 0.0 && r2 < radius_cap_m_) ? r2 : radius_cap_m_;
+  const double delta = delta_scale_ * (2.0 / 3.0 + std::log(four_r1_ * r2_log / b2));
+  return 1.0 / delta;
+}
 
 // Return-spring preload (4.6, 4.7): K_eq is K_f, K_h and K_vs in series and
 // F_p = K_eq K_rs delta_rs / (K_eq + K_rs) [N].

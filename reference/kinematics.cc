@@ -23,20 +23,6 @@ double pressure_angle(const CamGeometry& g, const LiftValues& l) {
   return std::atan2(l.ds - g.offset_m, g.y0_m + l.s);
 }
 
-double pitch_curvature_radius(const CamGeometry& g, const LiftValues& l) {
-  const double y = g.y0_m + l.s;
-  const double p = l.ds - g.offset_m;
-  const double r2 = y * y + p * p;
-  const double numerator = r2 * std::sqrt(r2);  // (y^2 + p^2)^(3/2), without pow
-  const double denominator = y * y + p * (2.0 * l.ds - g.offset_m) - y * l.d2s;
-  if (denominator == 0.0) return std::numeric_limits<double>::infinity();
-  return numerator / denominator;
-}
-
-double profile_curvature_radius(const CamGeometry& g, const LiftValues& l) {
-  return pitch_curvature_radius(g, l) - g.roller_radius_m;
-}
-
 ProfilePoint profile_point(const CamGeometry& g, double theta, const LiftValues& l) {
   // Pitch point (A.1) and the roller offset along the outward normal of the
   // pitch curve; the normal makes the pressure angle with the follower line.

@@ -5,6 +5,9 @@
 // roller centre from the cam axis along the follower line.
 #pragma once
 
+#include <cmath>
+#include <limits>
+
 #include "reference/lift.h"
 #include "reference/parameters.h"
 
@@ -53,5 +56,20 @@ struct CamMassProperties {
 };
 CamMassProperties cam_mass_properties(const CamParameters& cam, const LiftProfile& lift,
                                       double step_deg = 0.1);
+
+// The curvature is evaluated in every right-hand side: inline.
+inline double pitch_curvature_radius(const CamGeometry& g, const LiftValues& l) {
+  const double y = g.y0_m + l.s;
+  const double p = l.ds - g.offset_m;
+  const double r2 = y * y + p * p;
+  const double numerator = r2 * std::sqrt(r2);  // (y^2 + p^2)^(3/2), without pow
+  const double denominator = y * y + p * (2.0 * l.ds - g.offset_m) - y * l.d2s;
+  if (denominator == 0.0) return std::numeric_limits<double>::infinity();
+  return numerator / denominator;
+}
+
+inline double profile_curvature_radius(const CamGeometry& g, const LiftValues& l) {
+  return pitch_curvature_radius(g, l) - g.roller_radius_m;
+}
 
 }  // namespace coscad
