@@ -110,6 +110,7 @@
 #include <charconv>
 #include <cmath>
 #include <concepts>
+#include <cstring>
 #include <cstddef>
 #include <limits>
 #include <span>
@@ -697,60 +698,111 @@ class Rk45Integrator {
       return Dopri5Tableau::a[Row][j];
     }
   }
-  template <int Row, std::size_t J>
-  static void add_term(double& sum, double kjq) {
+  template <int Row, std::size_t J, class V>
+  static void add_term(V& sum, V kjq) {
     if constexpr (coefficient<Row>(J) != 0.0) sum += coefficient<Row>(J) * kjq;
   }
   template <std::size_t>
   using StageDerivative = const double* __restrict;
+  using Pair = double __attribute__((vector_size(16)));  // two lanes, each its own IEEE double
+  static Pair load_pair(const double* p) {
+    Pair v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
   // out[q] = base[q] + h sum_j coefficient(j) k_j[q] for q < n (no base: h
   // times the sum), the sum over the nonzero coefficients in ascending j from
   // 0.0: the same sum as over every j (a zero coefficient adds a zero to a
   // sum that starts at +0.0, which changes no bit of it; the stage
-  // derivatives are finite). out, base and the k_j are distinct buffers.
+  // derivatives are finite). Two components at a time, each with the scalar
+  // operations in the scalar order. Returns whether every out[q] is finite
+  // (v - v is 0 for a finite v, NaN otherwise). out, base and the k_j are
+  // distinct buffers.
   template <int Row, bool WithBase, std::size_t... J>
-  static void combine_rows(double* __restrict out, const double* __restrict base, double h,
+  static bool combine_rows(double* __restrict out, const double* __restrict base, double h,
                            std::size_t n, StageDerivative<J>... kj) {
-    for (std::size_t q = 0; q < n; ++q) {
+    const Pair hh = {h, h};
+    Pair zero = {0.0, 0.0};
+    std::size_t q = 0;
+    for (; q + 2 <= n; q += 2) {
+      Pair sum = {0.0, 0.0};
+      (add_term<Row, J>(sum, load_pair(kj + q)), ...);
+      Pair v;
+      if constexpr (WithBase) {
+        v = load_pair(base + q) + hh * sum;
+      } else {
+        v = hh * sum;
+      }
+      std::memcpy(out + q, &v, sizeof v);
+      zero += v - v;
+    }
+    double tail = 0.0;
+    for (; q < n; ++q) {
       double sum = 0.0;
       (add_term<Row, J>(sum, kj[q]), ...);
-      if constexpr (WithBase) {
-        out[q] = base[q] + h * sum;
-      } else {
-        out[q] = h * sum;
-      }
+      const double v = WithBase ? base[q] + h * sum : h * sum;
+      out[q] = v;
+      tail += v - v;
     }
+    return zero[0] == 0.0 && zero[1] == 0.0 && tail == 0.0;
   }
   template <int Row, bool WithBase, std::size_t... J>
-  static void combine(double* out, const double* base, double h, std::size_t n,
+  static bool combine(double* out, const double* base, double h, std::size_t n,
                       const double* const* k, std::index_sequence<J...>) {
-    combine_rows<Row, WithBase, J...>(out, base, h, n, k[J]...);
+    return combine_rows<Row, WithBase, J...>(out, base, h, n, k[J]...);
+  }
+
+  // Stage I's time: stages with c = 1 are evaluated at t_next itself, so FSAL
+  // sees the exact end time.
+  template <int I>
+  static double stage_time(double t, double h, double t_next) {
+    return (Dopri5Tableau::c[I] == 1.0) ? t_next : t + Dopri5Tableau::c[I] * h;
+  }
+
+  // Throws if k_I (the derivatives of stage I, 1..6) has a non-finite value.
+  template <int I>
+  static void check_stage_derivative(const double* k, std::size_t n, double t, double h,
+                                     double t_next, std::span<const double> x) {
+    const std::span<const double> derivative(k, n);
+    if (rk45_detail::all_finite(derivative)) return;
+    const std::string where = "at stage " + std::to_string(I + 1) +
+                              " of the step from t = " + rk45_detail::format_value(t);
+    check_derivative(derivative, where.c_str(), stage_time<I>(t, h, t_next), h, x);
   }
 
   // Stage I (1..6) of a trial step: its state x + h sum_j a_Ij k_j, then
   // k_I = f(t_I, state); the last stage's state is the 5th-order x_new and,
   // when g is not null, the event functions at (t_next, x_new) come with it.
+  // The derivatives of a stage are checked through the next stage's state
+  // (or the error estimate): each takes k_{I-1} (k_6) with a nonzero
+  // coefficient, so a non-finite derivative makes it non-finite, and only
+  // then are the derivatives looked at, before any further evaluation: the
+  // same failures, with the same messages, as checking every k_I at once.
   template <int I, OdeSystem System>
   static void stage(const System& system, double t, double h, double t_next,
                     std::span<const double> x, Work& w, double* const* k, double* g) {
     using T = Dopri5Tableau;
+    static_assert(T::a[I][I - 1] != 0.0, "the check of k_{I-1} relies on it");
     constexpr bool last = I == T::kStages - 1;
     const std::size_t n = x.size();
     double* xs = last ? w.x_new.data() : w.xs.data();
-    combine<I, true>(xs, x.data(), h, n, k, std::make_index_sequence<I>{});
-    if constexpr (last) {
-      for (std::size_t q = 0; q < n; ++q) {
-        if (std::isfinite(xs[q])) continue;
-        throw std::runtime_error("Rk45Integrator: non-finite state x[" + std::to_string(q) +
-                                 "] = " + rk45_detail::format_value(xs[q]) +
-                                 " in the step from t = " + rk45_detail::format_value(t) +
-                                 " (h = " + rk45_detail::format_value(h) +
-                                 "); last good values at t = " + rk45_detail::format_value(t) +
-                                 ": x = " + rk45_detail::format_state(x));
+    const bool finite = combine<I, true>(xs, x.data(), h, n, k, std::make_index_sequence<I>{});
+    if (!finite) {
+      // k_0 was checked when it was computed (FSAL: as the last step's k_6).
+      if constexpr (I > 1) check_stage_derivative<I - 1>(k[I - 1], n, t, h, t_next, x);
+      if constexpr (last) {
+        for (std::size_t q = 0; q < n; ++q) {
+          if (std::isfinite(xs[q])) continue;
+          throw std::runtime_error("Rk45Integrator: non-finite state x[" + std::to_string(q) +
+                                   "] = " + rk45_detail::format_value(xs[q]) +
+                                   " in the step from t = " + rk45_detail::format_value(t) +
+                                   " (h = " + rk45_detail::format_value(h) +
+                                   "); last good values at t = " + rk45_detail::format_value(t) +
+                                   ": x = " + rk45_detail::format_state(x));
+        }
       }
     }
-    // Stages with c = 1 are evaluated at t_next itself, so FSAL sees the exact end time.
-    const double ti = (T::c[I] == 1.0) ? t_next : t + T::c[I] * h;
+    const double ti = stage_time<I>(t, h, t_next);
     const std::span<const double> state(xs, n);
     const std::span<double> derivative(k[I], n);
     if constexpr (last && RhsWithEventValues<System>) {
@@ -762,11 +814,6 @@ class Rk45Integrator {
     } else {
       system.rhs(ti, state, derivative);
     }
-    if (!rk45_detail::all_finite(derivative)) {
-      const std::string where = "at stage " + std::to_string(I + 1) +
-                                " of the step from t = " + rk45_detail::format_value(t);
-      check_derivative(derivative, where.c_str(), ti, h, x);
-    }
   }
 
   // One trial step: stages 2..7 into w.k[1..6], the 5th-order state into
@@ -776,14 +823,16 @@ class Rk45Integrator {
   double attempt_step(const System& system, double t, double h, double t_next,
                       std::span<const double> x, Work& w, double* g) const {
     using T = Dopri5Tableau;
+    static_assert(T::e[T::kStages - 1] != 0.0, "the check of k_6 relies on it");
     const std::size_t n = x.size();
     double* const k[T::kStages] = {w.k[0].data(), w.k[1].data(), w.k[2].data(), w.k[3].data(),
                                    w.k[4].data(), w.k[5].data(), w.k[6].data()};
     [&]<int... I>(std::integer_sequence<int, I...>) {
       (stage<I + 1>(system, t, h, t_next, x, w, k, g), ...);
     }(std::make_integer_sequence<int, T::kStages - 1>{});
-    combine<kErrorRow, false>(w.xs.data(), nullptr, h, n, k,
-                              std::make_index_sequence<T::kStages>{});
+    const bool finite = combine<kErrorRow, false>(w.xs.data(), nullptr, h, n, k,
+                                                  std::make_index_sequence<T::kStages>{});
+    if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], n, t, h, t_next, x);
     return error_norm(x, w.x_new, w.xs);
   }
 
