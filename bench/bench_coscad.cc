@@ -1,5 +1,8 @@
 // coscad's speed, measured (never asserted in tests):
 //   right_hand_side      one evaluation of the 7-DOF model on the rise
+//   right_hand_side_chained  the same, each evaluation's cam angle depending on
+//                        the previous result (as the stages of a Runge-Kutta step
+//                        do): the latency of one evaluation, not the throughput
 //   rk4_bare_rhs         the right-hand sides one RK4 cycle needs, called bare
 //   cycle/<solver>       one cam cycle (third of three reported) per solver,
 //                        per simulated cycle
@@ -29,6 +32,19 @@ void right_hand_side(benchmark::State& state) {
   }
 }
 BENCHMARK(right_hand_side);
+
+void right_hand_side_chained(benchmark::State& state) {
+  const coscad::CamFollowerSystem sys(coscad::thesis_basic_parameters());
+  std::vector<double> x = sys.initial_state(), dx(sys.size());
+  const std::size_t accel = sys.degrees_of_freedom();  // theta_c'' in dx
+  for (auto _ : state) {
+    // 1 rad (on the rise) plus a term that is zero but must wait for dx.
+    x[0] = 1.0 + 1e-300 * dx[accel];
+    sys.rhs(0.0, x, dx);
+  }
+  benchmark::DoNotOptimize(dx.data());
+}
+BENCHMARK(right_hand_side_chained);
 
 void rk4_bare_rhs(benchmark::State& state) {
   // 3600 steps x 4 evaluations: one cycle of RK4 at 0.1 degree, without the
