@@ -98,22 +98,30 @@ bool CamProgram::is_upper_dwell(std::size_t index) const {
 
 std::vector<double> CamProgram::acceleration_discontinuities() const {
   std::vector<double> out;
+  auto scale = [](const Segment& seg) {  // travel / beta^2, the law's acceleration unit
+    if (seg.kind == SegmentKind::dwell) return 0.0;
+    const double b = seg.end_rad - seg.start_rad;
+    return seg.travel_m / (b * b);
+  };
+  auto accel = [&](const Segment& seg, double u) {
+    if (seg.kind == SegmentKind::dwell) return 0.0;
+    return (seg.kind == SegmentKind::rise ? 1.0 : -1.0) * scale(seg) * seg.law->at(u).a;
+  };
+  // A law's end acceleration is computed, so a zero comes out as rounding
+  // (the cycloid's 2 pi sin(2 pi) is -2.4e-16, not 0). A step is a jump of
+  // more than 1e-9 of the acceleration unit: rounding stays below 1e-15 of
+  // it and every real step of the thesis laws is of order one.
+  constexpr double kStepRelative = 1e-9;
   for (std::size_t i = 0; i < segments_.size(); ++i) {
     const Segment& s = segments_[i];
     const double beta = s.end_rad - s.start_rad;
-    const double sign = s.kind == SegmentKind::rise ? 1.0 : -1.0;
-    auto accel = [&](const Segment& seg, double u) {
-      if (seg.kind == SegmentKind::dwell) return 0.0;
-      const double b = seg.end_rad - seg.start_rad;
-      return (seg.kind == SegmentKind::rise ? 1.0 : -1.0) * seg.travel_m * seg.law->at(u).a / (b * b);
-    };
     // The start of this segment against the end of the previous one.
     const Segment& prev = segments_[(i + segments_.size() - 1) % segments_.size()];
-    if (accel(prev, 1.0) != accel(s, 0.0)) out.push_back(s.start_rad);
+    const double unit = std::max(scale(prev), scale(s));
+    if (std::abs(accel(prev, 1.0) - accel(s, 0.0)) > kStepRelative * unit) out.push_back(s.start_rad);
     if (s.law) {
       for (double u : s.law->acceleration_steps()) out.push_back(s.start_rad + u * beta);
     }
-    (void)sign;
   }
   return out;
 }

@@ -3,8 +3,10 @@
 // 0-360 degrees or do not close.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 #include <numbers>
 
 #include "reference/cam_program.h"
@@ -128,4 +130,32 @@ TEST_CASE("wrap_angle's shortcut for later turns gives the general reduction's b
   same(1e6 * two_pi + 1.0);
   same(-1.0);
   same(-two_pi);
+}
+
+TEST_CASE("acceleration steps are listed only where a law's acceleration jumps", "[program]") {
+  // The thesis program at 30, 150, 210, 330 deg. Cycloidal, the polynomials,
+  // modified trapezoidal and modified sine start and end at zero acceleration;
+  // simple harmonic jumps at the four dwell joins; parabolic there and at
+  // mid-rise and mid-return.
+  constexpr double kAngleAtol = 1e-12;  // rad: degrees converted once
+  const auto steps_deg = [](const char* motion) {
+    ProgramSpec p = default_program();
+    p.motion = motion;
+    std::vector<double> deg;
+    for (double a : CamProgram(p).acceleration_discontinuities()) deg.push_back(a / kDeg);
+    std::sort(deg.begin(), deg.end());
+    return deg;
+  };
+  for (const char* smooth : {"cycloidal", "modified_trapezoidal", "polynomial_345", "polynomial_4567", "modified_sine"}) {
+    INFO(smooth);
+    CHECK(steps_deg(smooth).empty());
+  }
+  const auto check = [&](const char* motion, std::vector<double> expected) {
+    const std::vector<double> got = steps_deg(motion);
+    INFO(motion);
+    REQUIRE(got.size() == expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i) CHECK(got[i] == Approx(expected[i]).margin(kAngleAtol / kDeg));
+  };
+  check("simple_harmonic", {30.0, 150.0, 210.0, 330.0});
+  check("parabolic", {30.0, 90.0, 150.0, 210.0, 270.0, 330.0});
 }
