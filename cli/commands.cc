@@ -120,7 +120,7 @@ int run_lift_error(const LiftErrorCliOptions& o) {
 }
 
 int run_study_command(const StudyCliOptions& o) {
-  const nlohmann::json j = run_study(o.name, load_case(o.common));
+  const nlohmann::json j = run_study(o.name, load_case(o.common), o.samples);
   if (!o.common.json.empty()) write_output(o.common.json, j.dump(2) + "\n");
   if (o.common.json != "-") fmt::print("{}\n", j.dump(2));
   return 0;

@@ -1,6 +1,7 @@
 // The verbs of the command line; each returns the process exit code.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -53,6 +54,7 @@ int run_lift_error(const LiftErrorCliOptions& o);
 struct StudyCliOptions {
   CommonOptions common;
   std::string name;
+  std::size_t samples = 100;  // realisations, for ratings and surge_pairs with lift error
 };
 int run_study_command(const StudyCliOptions& o);
 

@@ -52,8 +52,13 @@ int main(int argc, char** argv) {
   lift_error->add_option("--csv", le_opts.common.csv, "write the CSV to FILE, or - for standard output")->required();
   lift_error->add_option("--realisations", le_opts.realisations, "number of realisations (columns)")->check(CLI::Range(1, 1000));
   coscad::cli::StudyCliOptions study_opts;
-  CLI::App* study = app.add_subcommand("study", "numerical studies: solvers, convergence, step_table, ringing");
-  study->add_option("name", study_opts.name, "solvers | convergence | step_table | ringing")->required();
+  CLI::App* study = app.add_subcommand("study", "numerical studies and the validation's own (see README)");
+  study->add_option("name", study_opts.name,
+                    "solvers | convergence | step_table | ringing | jump_speed | precision | ratings | liftoff | "
+                    "surge_pairs")
+      ->required();
+  study->add_option("--samples", study_opts.samples, "realisations for ratings and surge_pairs (default 100)")
+      ->check(CLI::Range(1, 10000000));
   add_case_options(study, study_opts.common);
   coscad::cli::JumpSpeedCliOptions js_opts;
   CLI::App* jump_speed = app.add_subcommand("jump-speed", "lowest cam speed at which the follower loses contact");
