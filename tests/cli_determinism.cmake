@@ -1,6 +1,7 @@
 # Determinism (issue 6): the same case and seed give byte-identical JSON and
 # CSV across runs, for every solver, and Monte Carlo gives byte-identical
 # JSON at 1, 2 and 4 threads.
+include("${CMAKE_CURRENT_LIST_DIR}/expect_same_files.cmake")
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
@@ -13,11 +14,7 @@ function(run_twice name)
     endif()
   endforeach()
   foreach(ext json csv)
-    execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${WORK}/${name}.1.${ext}" "${WORK}/${name}.2.${ext}"
-      RESULT_VARIABLE same)
-    if(NOT same EQUAL 0)
-      message(FATAL_ERROR "${name}: two runs gave different ${ext}")
-    endif()
+    expect_same_files("${WORK}/${name}.1.${ext}" "${WORK}/${name}.2.${ext}" "${name}: two runs gave different ${ext}")
   endforeach()
 endfunction()
 
@@ -35,9 +32,6 @@ foreach(threads 1 2 4)
   endif()
 endforeach()
 foreach(threads 2 4)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${WORK}/mc.1.json" "${WORK}/mc.${threads}.json"
-    RESULT_VARIABLE same)
-  if(NOT same EQUAL 0)
-    message(FATAL_ERROR "montecarlo at ${threads} threads differs from 1 thread")
-  endif()
+  expect_same_files("${WORK}/mc.1.json" "${WORK}/mc.${threads}.json"
+                    "montecarlo at ${threads} threads differs from 1 thread")
 endforeach()

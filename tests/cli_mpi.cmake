@@ -1,5 +1,6 @@
 # MPI build (COSCAD_WITH_MPI): montecarlo under `mpirun -np 2` gives the same
 # bytes as one process, and as one process with 2 threads.
+include("${CMAKE_CURRENT_LIST_DIR}/expect_same_files.cmake")
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 set(args montecarlo --set lift_error.mode=simulated --samples 12 --seed 9)
@@ -14,8 +15,5 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "mpirun -np 2 failed: ${out}${err}")
 endif()
 foreach(other threads mpi)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files "${WORK}/one.json" "${WORK}/${other}.json" RESULT_VARIABLE same)
-  if(NOT same EQUAL 0)
-    message(FATAL_ERROR "${other}.json differs from the single-process result")
-  endif()
+  expect_same_files("${WORK}/one.json" "${WORK}/${other}.json" "${other}.json differs from the single-process result")
 endforeach()

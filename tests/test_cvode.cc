@@ -10,13 +10,13 @@
 
 #include "solvers/cvode_integrator.h"
 #include "solvers/rk45_integrator.h"
+#include "validation/liftoff_platform.h"
 
 using namespace coscad;
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kGravity = 9.81;
 
 struct Oscillator {
   std::size_t size() const { return 2; }
@@ -64,33 +64,24 @@ TEST_CASE("CVODE BDF and Adams reach the closed form and tighten with the tolera
 }
 
 TEST_CASE("CVODE locates the lift-off of a mass on a vibrating platform within 1e-9 s", "[cvode][events]") {
-  // The same analytic case as tests/test_rk45.cc: N = m (g - W^2 z) with
-  // z = A sin(W t) falls through zero at t* = asin(g / (A W^2)) / W.
+  // The same analytic case as tests/test_rk45.cc (validation/liftoff_platform.h):
+  // N = m (g - W^2 z) with z = A sin(W t) falls through zero at
+  // t* = asin(g / (A W^2)) / W.
   constexpr double kEventTimeTol = 1e-9;  // issue 3: within 1e-9 s
-  constexpr double kAmplitude = 0.01;
-  constexpr double kOmega = 2.0 * kPi * 10.0;
-  const double t_sep = std::asin(kGravity / (kAmplitude * kOmega * kOmega)) / kOmega;
+  const double t_sep = liftoff::separation_time_s();
   bool contact = true;
-  struct Platform {
-    const bool* contact;
-    std::size_t size() const { return 2; }
-    void rhs(double, std::span<const double> x, std::span<double> dx) const {
-      dx[0] = x[1];
-      dx[1] = *contact ? -kOmega * kOmega * x[0] : -kGravity;
-    }
-  };
   const auto force = make_event_functions(1, [&](double, std::span<const double> x, std::span<double> g) {
-    g[0] = contact ? kGravity - kOmega * kOmega * x[0] : 1.0;
+    g[0] = liftoff::contact_force_per_mass(contact, x);
   });
   CvodeOptions o;
   o.rtol = 1e-11;  // tight, so the event error is the root finder's
   o.atol = 1e-14;
-  std::vector<double> x{0.0, kAmplitude * kOmega};
+  std::vector<double> x = liftoff::initial_state();
   std::vector<double> times;
   std::vector<int> directions;
   const std::vector<double> grid = uniform_grid(0.0, 1e-3, 20);
   const CvodeStats stats = CvodeIntegrator(o).integrate(
-      Platform{&contact}, x, 0.0, 0.02, grid, [](double, std::span<const double>) {}, force,
+      liftoff::Platform{&contact}, x, 0.0, 0.02, grid, [](double, std::span<const double>) {}, force,
       [&](double t, std::span<double>, std::size_t, int direction) {
         times.push_back(t);
         directions.push_back(direction);
