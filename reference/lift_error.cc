@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <utility>
 #include <vector>
+
+#include <boost/math/tools/minima.hpp>
 
 #include "reference/input_error.h"
 
@@ -85,7 +88,9 @@ double max_abs_slope_difference(const SmoothingSpline& s, const LiftProfile& ide
   const auto f = [&](double t) { return std::abs(s.at(t).ds - ideal.at(t).ds); };
   constexpr int kSamples = 32;          // per knot interval
   constexpr double kCandidate = 0.99;   // refine every sample within 1 % of the largest
-  constexpr int kGoldenSteps = 60;      // shrinks the bracket by 0.618^60 ~ 3e-13
+  // Brent's search to sqrt(eps) in the angle, as far as a maximum can be
+  // located: the value is then exact to rounding (the error is quadratic).
+  constexpr int kBrentBits = std::numeric_limits<double>::digits / 2;
   std::vector<std::pair<double, double>> samples;  // (t, f(t))
   double best = 0.0;
   for (std::size_t i = 0; i + 1 < x.size(); ++i) {
@@ -99,31 +104,15 @@ double max_abs_slope_difference(const SmoothingSpline& s, const LiftProfile& ide
   samples.emplace_back(x.back(), f(x.back()));
   best = std::max(best, samples.back().second);
   const double threshold = kCandidate * best;
-  const double invphi = (std::sqrt(5.0) - 1.0) / 2.0;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     if (samples[k].second < threshold) continue;
     // The bracket: the neighbouring samples (a maximum between samples lies
     // within one sample spacing of the largest sample next to it).
-    double a = samples[k > 0 ? k - 1 : k].first;
-    double b = samples[k + 1 < samples.size() ? k + 1 : k].first;
-    double c = b - invphi * (b - a), d = a + invphi * (b - a);
-    double fc = f(c), fd = f(d);
-    for (int it = 0; it < kGoldenSteps && b - a > 0.0; ++it) {
-      if (fc > fd) {
-        b = d;
-        d = c;
-        fd = fc;
-        c = b - invphi * (b - a);
-        fc = f(c);
-      } else {
-        a = c;
-        c = d;
-        fc = fd;
-        d = a + invphi * (b - a);
-        fd = f(d);
-      }
-    }
-    best = std::max({best, fc, fd});
+    const double a = samples[k > 0 ? k - 1 : k].first;
+    const double b = samples[k + 1 < samples.size() ? k + 1 : k].first;
+    if (!(b > a)) continue;
+    const auto peak = boost::math::tools::brent_find_minima([&](double t) { return -f(t); }, a, b, kBrentBits);
+    best = std::max(best, -peak.second);
   }
   return best;
 }

@@ -91,8 +91,8 @@ MachinedLift inspection_machined_lift(std::shared_ptr<const CamProgram> ideal, c
 double max_abs_slope(const SmoothingSpline& spline);
 
 // Largest |S'(x) - s'(x)| over the spline's knot range, s' the ideal lift's
-// slope: sampled 32 times per knot interval, then refined by golden-section
-// search around every sample within 1 % of the largest (S' - s' is smooth
+// slope: sampled 32 times per knot interval, then refined by Brent's search
+// (Boost.Math) around every sample within 1 % of the largest (S' - s' is smooth
 // inside a piece; the slope of every motion law is continuous).
 double max_abs_slope_difference(const SmoothingSpline& spline, const LiftProfile& ideal);
 
