@@ -133,18 +133,41 @@ void CamFollowerSystem::event_values(const ContactState& c, std::span<const doub
 
 void CamFollowerSystem::evaluate(double t, std::span<const double> x, std::span<double> dx,
                                  ContactState& contact, Forces& out) const {
+  const std::size_t n = dof_;
+  const double* q = x.data();
+  const double* v = x.data() + n;
+  // Contact (4.4, 4.8-4.11).
+  contact = contact_at(q[0], q[1], q[2]);
+  for (std::size_t i = 0; i < n; ++i) dx[i] = v[i];
+  accelerate(t, q, v, contact, dx.data() + n, out);
+}
+
+CamFollowerSystem::PositionTerms CamFollowerSystem::position_terms(double, const double* q) const {
+  return contact_at(q[0], q[1], q[2]);
+}
+
+void CamFollowerSystem::accelerations(double t, const double* q, const double* v,
+                                      const PositionTerms& contact, double* a) const {
+  Forces unused;
+  accelerate(t, q, v, contact, a, unused);
+}
+
+void CamFollowerSystem::values_with(double, std::span<const double> x, const PositionTerms& contact,
+                                    std::span<double> g) const {
+  event_values(contact, x, g);
+}
+
+void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
+                                   const ContactState& contact, double* acc, Forces& out) const {
   const DerivedProperties& d = derived_;
   const CamshaftParameters& cs = params_.camshaft;
   const FollowerParameters& fp = params_.follower;
   const std::size_t n = dof_;
-  const double* q = x.data();
-  const double* v = x.data() + n;
 
   const double theta = q[0], y1 = q[1], y2 = q[2], y3 = q[3];
   const double w_c = v[0], v1 = v[1], v2 = v[2], v3 = v[3];
 
-  // Contact (4.4, 4.8-4.11) with the clamp that models jump.
-  contact = contact_at(theta, y1, y2);
+  // The clamp of the contact force that models jump.
   const LiftValues& lift = contact.lift;
   const double tan_phi = contact.tan_phi;
   const double fp_static = d.preload_N;
@@ -180,20 +203,19 @@ void CamFollowerSystem::evaluate(double t, std::span<const double> x, std::span<
     const double f2 = c.damping_N_s_per_m[1] * (v5 - v6) + c.stiffness_N_per_m[1] * (y5 - y6);
     const double f1 = c.damping_N_s_per_m[0] * v6 + c.stiffness_N_per_m[0] * y6;
     spring_on_follower = f4;
-    dx[n + 4] = (f4 - f3) / c.mass_kg[2];
-    dx[n + 5] = (f3 - f2) / c.mass_kg[1];
-    dx[n + 6] = (f2 - f1) / c.mass_kg[0];
+    acc[4] = (f4 - f3) / c.mass_kg[2];
+    acc[5] = (f3 - f2) / c.mass_kg[1];
+    acc[6] = (f2 - f1) / c.mass_kg[0];
   } else {
     spring_on_follower = params_.spring.stiffness_N_per_m * y3 + d.chain.total_damping_N_s_per_m * v3;
   }
   const double y3_acc =
       (follower_link - spring_on_follower - fp.work_load_N - friction) / d.follower_mass_kg;
 
-  for (std::size_t i = 0; i < n; ++i) dx[i] = v[i];
-  dx[n + 0] = theta_acc;
-  dx[n + 1] = y1_acc;
-  dx[n + 2] = y2_acc;
-  dx[n + 3] = y3_acc;
+  acc[0] = theta_acc;
+  acc[1] = y1_acc;
+  acc[2] = y2_acc;
+  acc[3] = y3_acc;
 
   out.vertical_N = fv;
   out.friction_N = friction;

@@ -116,13 +116,12 @@ class CamFollowerSystem {
   void rhs_and_values(double t, std::span<const double> x, std::span<double> dxdt,
                       std::span<double> g) const;
 
-  const CamFollowerParameters& parameters() const { return params_; }
-  const DerivedProperties& derived() const { return derived_; }
-  const CamProgram& program() const { return *program_; }
-  const LiftProfile& lift() const { return *lift_; }
-
- private:
-  // The contact at cam angle theta with shaft and roller at y1, y2.
+  // The right-hand side split by what it reads (solvers/ode_system.h,
+  // SecondOrderSplitSystem): the contact, which costs nearly all of it (the
+  // lift, its pressure angle and curvature, K_h, the unclamped force), depends
+  // on the positions q = x[0..n) alone; the accelerations then add the
+  // velocities. rhs(t, x, dxdt) is dq/dt = v and
+  // dv/dt = accelerations(t, q, v, position_terms(t, q)), to the bit.
   struct ContactState {
     LiftValues lift;
     double tan_phi;
@@ -130,6 +129,21 @@ class CamFollowerSystem {
     double stiffness_N_per_m;  // K_h
     double unclamped_force_N;  // g0 = K_h cos^2(phi) (s + y1 - y2) + F_p
   };
+  using PositionTerms = ContactState;
+  PositionTerms position_terms(double t, const double* q) const;
+  // dv/dt into a[0..n).
+  void accelerations(double t, const double* q, const double* v, const PositionTerms& contact,
+                     double* a) const;
+  // values(t, x, g) from the contact at x's positions.
+  void values_with(double t, std::span<const double> x, const PositionTerms& contact,
+                   std::span<double> g) const;
+
+  const CamFollowerParameters& parameters() const { return params_; }
+  const DerivedProperties& derived() const { return derived_; }
+  const CamProgram& program() const { return *program_; }
+  const LiftProfile& lift() const { return *lift_; }
+
+ private:
   // What the equations found besides dx/dt (for the samples).
   struct Forces {
     double vertical_N;               // F_v
@@ -141,6 +155,11 @@ class CamFollowerSystem {
   // `contact` and the forces into `forces`.
   void evaluate(double t, std::span<const double> x, std::span<double> dxdt,
                 ContactState& contact, Forces& forces) const;
+  // The accelerations at (t, q, v) with the contact at q, into a[0..n), and
+  // the forces into `forces`.
+  void accelerate(double t, const double* q, const double* v, const ContactState& contact,
+                  double* a, Forces& forces) const;
+  // The contact at cam angle theta with shaft and roller at y1, y2.
   ContactState contact_at(double theta, double y1, double y2) const;
   LiftValues lift_at(double theta) const {
     return ideal_lift_ ? program_->at(theta) : lift_->at(theta);

@@ -202,6 +202,16 @@ concept RhsWithEventValues = requires(const S& s, double t, std::span<const doub
   s.rhs_and_values(t, x, dxdt, g);
 };
 
+// The same for a SecondOrderSplitSystem: values_with(t, x, terms, g) is
+// values(t, x, g) from the position terms at x, to the bit.
+template <class S>
+concept SplitWithEventValues =
+    SecondOrderSplitSystem<S> &&
+    requires(const S& s, double t, std::span<const double> x,
+             const typename S::PositionTerms& terms, std::span<double> g) {
+      s.values_with(t, x, terms, g);
+    };
+
 // Wraps a callable f(t, x, g) filling `count` values as EventFunctions.
 template <class F>
 struct EventFunctionList {
@@ -369,7 +379,8 @@ class Rk45Integrator {
     Rk45Stats stats;
     // The system as its own event functions: g at each step end comes with the FSAL stage.
     bool fused_events = false;
-    if constexpr (std::is_same_v<System, Events> && RhsWithEventValues<System>) {
+    if constexpr (std::is_same_v<System, Events> &&
+                  (RhsWithEventValues<System> || SplitWithEventValues<System>)) {
       fused_events = static_cast<const void*>(&system) == static_cast<const void*>(&events) &&
                      !w.g_new.empty();
     }
@@ -426,8 +437,13 @@ class Rk45Integrator {
         t_next = (t + (1.0 + kLastStepStretch) * h >= t_end) ? t_end : t + h;
       }
       const double h_step = t_next - t;
-      const double err = attempt_step(system, t, h_step, t_next, x, w,
-                                      fused_events ? w.g_new.data() : nullptr);
+      double* const g_fused = fused_events ? w.g_new.data() : nullptr;
+      double err;
+      if constexpr (SecondOrderSplitSystem<System>) {
+        err = attempt_step_split(system, t, h_step, t_next, x, w, g_fused);
+      } else {
+        err = attempt_step(system, t, h_step, t_next, x, w, g_fused);
+      }
       stats.rhs_evaluations += kStagesPerStep;
 
       double h_new = h_step;
@@ -554,11 +570,12 @@ class Rk45Integrator {
 
   struct Work {
     Work(std::size_t n, std::size_t m)
-        : xs(n), x_new(n), x_out(n), g_old(m), g_new(m), g_tmp(m), t_located(m) {
+        : xs(n), xs2(n), x_new(n), x_out(n), g_old(m), g_new(m), g_tmp(m), t_located(m) {
       for (auto& kj : k) kj.resize(n);
     }
     std::array<std::vector<double>, Dopri5Tableau::kStages> k;
-    std::vector<double> xs, x_new, x_out, g_old, g_new, g_tmp, t_located;
+    // xs2: the second stage state of a pair (attempt_step_split).
+    std::vector<double> xs, xs2, x_new, x_out, g_old, g_new, g_tmp, t_located;
   };
 
   void validate_options() const {
@@ -718,9 +735,9 @@ class Rk45Integrator {
   // operations in the scalar order. Returns whether every out[q] is finite
   // (v - v is 0 for a finite v, NaN otherwise). out, base and the k_j are
   // distinct buffers.
-  template <int Row, bool WithBase, std::size_t... J>
+  template <int Row, bool WithBase, class Count, std::size_t... J>
   static bool combine_rows(double* __restrict out, const double* __restrict base, double h,
-                           std::size_t n, StageDerivative<J>... kj) {
+                           Count n, StageDerivative<J>... kj) {
     const Pair hh = {h, h};
     Pair zero = {0.0, 0.0};
     std::size_t q = 0;
@@ -746,11 +763,18 @@ class Rk45Integrator {
     }
     return zero[0] == 0.0 && zero[1] == 0.0 && tail == 0.0;
   }
-  template <int Row, bool WithBase, std::size_t... J>
-  static bool combine(double* out, const double* base, double h, std::size_t n,
+  // Count: std::size_t, or std::integral_constant for a size fixed at
+  // compile time (the loops then unroll; the same operations).
+  template <int Row, bool WithBase, class Count, std::size_t... J>
+  static bool combine(double* out, const double* base, double h, Count n,
                       const double* const* k, std::index_sequence<J...>) {
-    return combine_rows<Row, WithBase, J...>(out, base, h, n, k[J]...);
+    return combine_rows<Row, WithBase, Count, J...>(out, base, h, n, k[J]...);
   }
+  template <std::size_t N>
+  using Fixed = std::integral_constant<std::size_t, N>;
+  static std::size_t twice(std::size_t n) { return 2 * n; }
+  template <std::size_t N>
+  static Fixed<2 * N> twice(Fixed<N>) { return {}; }
 
   // Stage I's time: stages with c = 1 are evaluated at t_next itself, so FSAL
   // sees the exact end time.
@@ -770,6 +794,28 @@ class Rk45Integrator {
     check_derivative(derivative, where.c_str(), stage_time<I>(t, h, t_next), h, x);
   }
 
+  // Stage I's state xs (1..6) has a non-finite value: throws for the
+  // derivative of stage I - 1 that made it so or, for the last stage, for the
+  // state itself (k_0 was checked when it was computed: FSAL, as the last
+  // step's k_6).
+  template <int I>
+  static void stage_state_failure(const double* xs, const double* const* k, double t, double h,
+                                  double t_next, std::span<const double> x) {
+    const std::size_t n = x.size();
+    if constexpr (I > 1) check_stage_derivative<I - 1>(k[I - 1], n, t, h, t_next, x);
+    if constexpr (I == Dopri5Tableau::kStages - 1) {
+      for (std::size_t q = 0; q < n; ++q) {
+        if (std::isfinite(xs[q])) continue;
+        throw std::runtime_error("Rk45Integrator: non-finite state x[" + std::to_string(q) +
+                                 "] = " + rk45_detail::format_value(xs[q]) +
+                                 " in the step from t = " + rk45_detail::format_value(t) +
+                                 " (h = " + rk45_detail::format_value(h) +
+                                 "); last good values at t = " + rk45_detail::format_value(t) +
+                                 ": x = " + rk45_detail::format_state(x));
+      }
+    }
+  }
+
   // Stage I (1..6) of a trial step: its state x + h sum_j a_Ij k_j, then
   // k_I = f(t_I, state); the last stage's state is the 5th-order x_new and,
   // when g is not null, the event functions at (t_next, x_new) come with it.
@@ -787,21 +833,7 @@ class Rk45Integrator {
     const std::size_t n = x.size();
     double* xs = last ? w.x_new.data() : w.xs.data();
     const bool finite = combine<I, true>(xs, x.data(), h, n, k, std::make_index_sequence<I>{});
-    if (!finite) {
-      // k_0 was checked when it was computed (FSAL: as the last step's k_6).
-      if constexpr (I > 1) check_stage_derivative<I - 1>(k[I - 1], n, t, h, t_next, x);
-      if constexpr (last) {
-        for (std::size_t q = 0; q < n; ++q) {
-          if (std::isfinite(xs[q])) continue;
-          throw std::runtime_error("Rk45Integrator: non-finite state x[" + std::to_string(q) +
-                                   "] = " + rk45_detail::format_value(xs[q]) +
-                                   " in the step from t = " + rk45_detail::format_value(t) +
-                                   " (h = " + rk45_detail::format_value(h) +
-                                   "); last good values at t = " + rk45_detail::format_value(t) +
-                                   ": x = " + rk45_detail::format_state(x));
-        }
-      }
-    }
+    if (!finite) stage_state_failure<I>(xs, k, t, h, t_next, x);
     const double ti = stage_time<I>(t, h, t_next);
     const std::span<const double> state(xs, n);
     const std::span<double> derivative(k[I], n);
@@ -834,6 +866,81 @@ class Rk45Integrator {
                                                   std::make_index_sequence<T::kStages>{});
     if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], n, t, h, t_next, x);
     return error_norm(x, w.x_new, w.xs);
+  }
+
+  // attempt_step for a SecondOrderSplitSystem, with the same arithmetic and
+  // so the same results. A stage's positions x_q + h sum_j a_Ij v_j read only
+  // the velocities of the earlier stages (the position half of k_j is stage
+  // j's velocity), so once stage I's state is known, stage I + 1's positions
+  // are too; the position terms of the two stages (nearly all of the cost)
+  // are then evaluated side by side, one after the other with no data
+  // between them, so the processor overlaps them. Stages go in pairs (1, 2),
+  // (3, 4), (5, 6). The checks are those of attempt_step, at the same
+  // points: a stage's state is checked, whole, before its accelerations are
+  // evaluated.
+  template <SecondOrderSplitSystem System>
+  double attempt_step_split(const System& system, double t, double h, double t_next,
+                            std::span<const double> x, Work& w, double* g) const {
+    // The cam-follower sizes with the loops unrolled, any other at run time.
+    switch (x.size()) {
+      case 14: return attempt_step_split(system, t, h, t_next, x, w, g, Fixed<7>{});
+      case 8: return attempt_step_split(system, t, h, t_next, x, w, g, Fixed<4>{});
+      default: return attempt_step_split(system, t, h, t_next, x, w, g, x.size() / 2);
+    }
+  }
+  template <SecondOrderSplitSystem System, class Half>
+  double attempt_step_split(const System& system, double t, double h, double t_next,
+                            std::span<const double> x, Work& w, double* g, Half n) const {
+    using T = Dopri5Tableau;
+    static_assert(T::e[T::kStages - 1] != 0.0, "the check of k_6 relies on it");
+    double* const k[T::kStages] = {w.k[0].data(), w.k[1].data(), w.k[2].data(), w.k[3].data(),
+                                   w.k[4].data(), w.k[5].data(), w.k[6].data()};
+    split_pair<1>(system, t, h, t_next, x, w, k, g, n);
+    split_pair<3>(system, t, h, t_next, x, w, k, g, n);
+    split_pair<5>(system, t, h, t_next, x, w, k, g, n);
+    const bool finite = combine<kErrorRow, false>(w.xs.data(), nullptr, h, twice(n), k,
+                                                  std::make_index_sequence<T::kStages>{});
+    if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], x.size(), t, h, t_next, x);
+    return error_norm(x, w.x_new, w.xs);
+  }
+
+  // Stages I and I + 1 of attempt_step_split; n = x.size() / 2.
+  template <int I, SecondOrderSplitSystem System, class Half>
+  static void split_pair(const System& system, double t, double h, double t_next,
+                         std::span<const double> x, Work& w, double* const* k, double* g,
+                         Half n) {
+    using T = Dopri5Tableau;
+    constexpr int J = I + 1;
+    constexpr bool last = J == T::kStages - 1;
+    const std::size_t size = twice(n);
+    const double* const kv[T::kStages] = {k[0] + n, k[1] + n, k[2] + n, k[3] + n,
+                                          k[4] + n, k[5] + n, k[6] + n};
+    double* const xi = w.xs.data();
+    double* const xj = last ? w.x_new.data() : w.xs2.data();
+    // Stage I's state, whole; its velocities are its position derivatives.
+    bool finite = combine<I, true>(xi, x.data(), h, n, k, std::make_index_sequence<I>{});
+    finite = combine<I, true>(xi + n, x.data() + n, h, n, kv, std::make_index_sequence<I>{}) &&
+             finite;
+    if (!finite) stage_state_failure<I>(xi, k, t, h, t_next, x);
+    std::copy(xi + n, xi + size, k[I]);
+    // Stage J's positions; then both stages' position terms, side by side.
+    const bool positions_finite =
+        combine<J, true>(xj, x.data(), h, n, k, std::make_index_sequence<J>{});
+    const double ti = stage_time<I>(t, h, t_next);
+    const double tj = stage_time<J>(t, h, t_next);
+    const typename System::PositionTerms terms_i = system.position_terms(ti, xi);
+    const typename System::PositionTerms terms_j = system.position_terms(tj, xj);
+    system.accelerations(ti, xi, xi + n, terms_i, k[I] + n);
+    // Stage J's velocities, with stage I's accelerations.
+    finite = combine<J, true>(xj + n, x.data() + n, h, n, kv, std::make_index_sequence<J>{}) &&
+             positions_finite;
+    if (!finite) stage_state_failure<J>(xj, k, t, h, t_next, x);
+    std::copy(xj + n, xj + size, k[J]);
+    system.accelerations(tj, xj, xj + n, terms_j, k[J] + n);
+    if constexpr (last && SplitWithEventValues<System>) {
+      if (g) system.values_with(tj, std::span<const double>(xj, size), terms_j,
+                                std::span<double>(g, w.g_new.size()));
+    }
   }
 
   // Hairer, Norsett & Wanner II.4, "starting step size" (one rhs probe).

@@ -5,11 +5,15 @@
 
 #include <cmath>
 #include <numbers>
+#include <span>
+#include <tuple>
 #include <vector>
 
 #include "engine/case_keys.h"
 #include "engine/run.h"
 #include "reference/cam_follower_system.h"
+#include "solvers/rk45_integrator.h"
+#include "tests/plain_view.h"
 
 using namespace coscad;
 
@@ -116,5 +120,53 @@ TEST_CASE("turning spring surge off (IRS = 0) matters less at 1500 rpm than at 1
     const double low = relative("speed_rpm=1500", field), high = relative("speed_rpm=1900", field);
     CHECK(low <= kLowSpeedRtol);
     CHECK(low < high);
+  }
+}
+
+TEST_CASE("the split right-hand side is the right-hand side to the bit, and RK45 steps it alike",
+          "[system]") {
+  for (bool surge : {true, false}) {
+    CamFollowerParameters p = thesis_basic_parameters();
+    p.spring.surge = surge;
+    p.speed_rpm = 1900.0;
+    const CamFollowerSystem sys(p);
+    static_assert(SecondOrderSplitSystem<CamFollowerSystem>);
+    const std::size_t n = sys.degrees_of_freedom();
+    // States on every segment, with the roller pressed in and pulled off.
+    std::vector<double> x = sys.initial_state(), dx(sys.size()), split(sys.size());
+    for (double theta_deg : {10.0, 45.0, 90.0, 149.0, 180.0, 250.0, 320.0, 359.0}) {
+      for (double squeeze_m : {-1e-5, 0.0, 2e-6}) {
+        x[0] = theta_deg * std::numbers::pi / 180.0;
+        x[1] = squeeze_m;
+        x[n + 3] = 0.1;  // follower moving up: friction acts
+        sys.rhs(0.01, x, dx);
+        for (std::size_t i = 0; i < n; ++i) split[i] = x[n + i];
+        sys.accelerations(0.01, x.data(), x.data() + n, sys.position_terms(0.01, x.data()),
+                          split.data() + n);
+        CHECK(split == dx);
+      }
+    }
+    // One cycle with its events, through the paired stages and the plain ones.
+    Rk45Options o;
+    o.rtol = 1e-7;
+    o.atol = 1e-11;
+    const double t_end = 2.0 * std::numbers::pi / sys.derived().omega_rad_per_s;
+    auto run = [&](const auto& system) {
+      std::vector<double> state = sys.initial_state(), out;
+      std::vector<double> events;
+      const Rk45Stats s = Rk45Integrator(o).integrate(
+          system, state, 0.0, t_end, uniform_grid(0.0, t_end / 360.0, 360),
+          [&](double, std::span<const double> u) { out.insert(out.end(), u.begin(), u.end()); },
+          system, [&](double t, std::span<double>, std::size_t, int) { events.push_back(t); });
+      out.insert(out.end(), state.begin(), state.end());
+      return std::tuple(s.steps, s.rhs_evaluations, events, out);
+    };
+    const testing::PlainView<CamFollowerSystem> plain{sys};
+    const auto a = run(sys);
+    const auto b = run(plain);
+    CHECK(std::get<0>(a) == std::get<0>(b));
+    CHECK(std::get<1>(a) == std::get<1>(b));
+    CHECK(std::get<2>(a) == std::get<2>(b));
+    CHECK(std::get<3>(a) == std::get<3>(b));
   }
 }

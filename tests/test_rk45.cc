@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "solvers/rk45_integrator.h"
+#include "tests/plain_view.h"
 
 using namespace coscad;
 
@@ -745,4 +746,128 @@ TEST_CASE("Work statistics are counted", "[rk45]") {
     CHECK(s.rhs_evaluations == expected_rhs_calls(s));
     CHECK(s.event_function_evaluations > s.steps);  // every step end plus the root search
   }
+}
+
+namespace {
+
+// A chain of N masses with a pendulum-like restoring force sin(q) (the
+// "position terms") and linear damping, as a SecondOrderSplitSystem.
+template <std::size_t N>
+struct SplitChain {
+  struct PositionTerms {
+    std::array<double, N> restoring;
+  };
+  std::size_t size() const { return 2 * N; }
+  std::size_t degrees_of_freedom() const { return N; }
+  PositionTerms position_terms(double t, const double* q) const {
+    PositionTerms p;
+    for (std::size_t i = 0; i < N; ++i) {
+      const double coupling = i + 1 < N ? q[i + 1] - q[i] : -q[i];
+      p.restoring[i] = -40.0 * std::sin(q[i]) + 25.0 * coupling + std::cos(3.0 * t);
+    }
+    return p;
+  }
+  void accelerations(double t, const double*, const double* v, const PositionTerms& p,
+                     double* a) const {
+    for (std::size_t i = 0; i < N; ++i) a[i] = p.restoring[i] - 0.3 * v[i] + 0.5 * std::sin(t);
+  }
+  void rhs(double t, std::span<const double> x, std::span<double> dx) const {
+    for (std::size_t i = 0; i < N; ++i) dx[i] = x[N + i];
+    accelerations(t, x.data(), x.data() + N, position_terms(t, x.data()), dx.data() + N);
+  }
+  // Events: q_0 through zero and v_{N-1} through zero.
+  std::size_t count() const { return 2; }
+  void values(double, std::span<const double> x, std::span<double> g) const {
+    g[0] = x[0];
+    g[1] = x[2 * N - 1];
+  }
+  void values_with(double t, std::span<const double> x, const PositionTerms&,
+                   std::span<double> g) const {
+    values(t, x, g);
+  }
+};
+
+using testing::PlainView;
+
+struct Run {
+  Rk45Stats stats;
+  std::vector<double> final_state, outputs, event_times;
+};
+
+template <class System, class Events>
+Run run_chain(const System& system, const Events& events, std::size_t n) {
+  Run r;
+  Rk45Options options;
+  options.rtol = 1e-9;
+  options.atol = 1e-12;
+  std::vector<double> x(2 * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) x[i] = 0.5 + 0.1 * static_cast<double>(i);
+  const std::vector<double> grid = uniform_grid(0.0, 0.05, 100);
+  r.stats = Rk45Integrator(options).integrate(
+      system, x, 0.0, 5.0, grid,
+      [&](double, std::span<const double> u) { r.outputs.insert(r.outputs.end(), u.begin(), u.end()); },
+      events, [&](double t, std::span<double>, std::size_t, int) { r.event_times.push_back(t); });
+  r.final_state = x;
+  return r;
+}
+
+template <std::size_t N>
+void check_split_matches_plain() {
+  static_assert(SecondOrderSplitSystem<SplitChain<N>>);
+  static_assert(!SecondOrderSplitSystem<PlainView<SplitChain<N>>>);
+  const SplitChain<N> split;
+  const PlainView<SplitChain<N>> plain{split};
+  const Run a = run_chain(split, split, N);  // the system is its own events: fused at FSAL
+  const Run b = run_chain(plain, plain, N);
+  CHECK(a.stats.steps == b.stats.steps);
+  CHECK(a.stats.rejected_steps == b.stats.rejected_steps);
+  CHECK(a.stats.rhs_evaluations == b.stats.rhs_evaluations);
+  CHECK(a.stats.events_located == b.stats.events_located);
+  CHECK(a.stats.events_located > 0);
+  // Bit for bit: the same operations in the same order.
+  CHECK(a.final_state == b.final_state);
+  CHECK(a.outputs == b.outputs);
+  CHECK(a.event_times == b.event_times);
+}
+
+}  // namespace
+
+TEST_CASE("A second-order split system takes the same steps to the bit as its plain right-hand side",
+          "[rk45]") {
+  SECTION("7 degrees of freedom (the unrolled 14-value stages)") { check_split_matches_plain<7>(); }
+  SECTION("4 degrees of freedom (the unrolled 8-value stages)") { check_split_matches_plain<4>(); }
+  SECTION("3 degrees of freedom (stages sized at run time)") { check_split_matches_plain<3>(); }
+}
+
+TEST_CASE("A NaN in a split system fails with the message of the plain stages", "[rk45]") {
+  struct NanSplit {
+    struct PositionTerms {
+      double restoring;
+    };
+    std::size_t size() const { return 2; }
+    std::size_t degrees_of_freedom() const { return 1; }
+    PositionTerms position_terms(double, const double* q) const { return {-q[0]}; }
+    void accelerations(double t, const double*, const double*, const PositionTerms& p,
+                       double* a) const {
+      a[0] = t > 0.5 ? std::numeric_limits<double>::quiet_NaN() : p.restoring;
+    }
+    void rhs(double t, std::span<const double> x, std::span<double> dx) const {
+      dx[0] = x[1];
+      accelerations(t, x.data(), x.data() + 1, position_terms(t, x.data()), dx.data() + 1);
+    }
+  };
+  const NanSplit split;
+  const PlainView<NanSplit> plain{split};
+  auto message = [](const auto& system) {
+    std::vector<double> x{1.0, 0.0};
+    try {
+      Rk45Integrator().integrate(system, x, 0.0, 1.0, {}, ignore_output);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no failure");
+  };
+  const std::string from_split = message(split);
+  CHECK_THAT(from_split, Catch::Contains("dx/dt[1] = nan") && Catch::Contains("at stage "));
+  CHECK(from_split == message(plain));
 }
