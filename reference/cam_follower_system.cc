@@ -35,6 +35,11 @@ CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p,
   d.friction_factor = p.follower.friction_coefficient *
                       (2.0 * p.follower.guide_a_m + p.follower.guide_b_m) / p.follower.guide_b_m;
   d.chain = make_spring_chain(p.spring);
+  inverse_.inertia = 1.0 / d.total_inertia_kg_m2;
+  inverse_.camshaft = 1.0 / d.total_mass_kg;
+  inverse_.roller = 1.0 / p.follower.roller_mass_kg;
+  inverse_.follower = 1.0 / d.follower_mass_kg;
+  for (std::size_t i = 0; i < 3; ++i) inverse_.chain[i] = 1.0 / d.chain.mass_kg[i];
 }
 
 std::vector<double> CamFollowerSystem::initial_state() const {
@@ -88,19 +93,24 @@ SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) cons
   return s;
 }
 
-inline CamFollowerSystem::ContactState CamFollowerSystem::contact_at(double theta, double y1, double y2) const {
+CamFollowerSystem::ContactState CamFollowerSystem::contact_at(const double* q) const {
   const DerivedProperties& d = derived_;
   ContactState c;
-  c.lift = lift_at(theta);
-  c.tan_phi = (c.lift.ds - d.geometry.offset_m) / (d.geometry.y0_m + c.lift.s);
-  c.cos2_phi = 1.0 / (1.0 + c.tan_phi * c.tan_phi);
-  c.stiffness_N_per_m = stiffness_(profile_curvature_radius(d.geometry, c.lift));
-  c.unclamped_force_N = c.stiffness_N_per_m * c.cos2_phi * (c.lift.s + y1 - y2) + d.preload_N;
+  c.lift = lift_at(q[0]);
+  const PitchPoint pp = pitch_point(d.geometry, c.lift);
+  c.tan_phi = pp.p / pp.y;
+  const double y_sq = pp.y * pp.y;
+  c.cos2_phi = y_sq / pp.r2;
+  // K_h cos^2(phi) (s + y1 - y2) with one division after the logarithm of
+  // K_h (the chain every stage waits on); K_h itself on the side.
+  const double compliance = stiffness_.compliance_at_pitch_radius(pp.radius);
+  c.stiffness_N_per_m = 1.0 / compliance;
+  c.unclamped_force_N = y_sq * (c.lift.s + q[1] - q[2]) / (pp.r2 * compliance) + d.preload_N;
   return c;
 }
 
 void CamFollowerSystem::values(double, std::span<const double> x, std::span<double> g) const {
-  event_values(contact_at(x[0], x[1], x[2]), x, g);
+  event_values(contact_at(x.data()), x, g);
 }
 
 void CamFollowerSystem::event_values(const ContactState& c, std::span<const double> x,
@@ -137,13 +147,13 @@ void CamFollowerSystem::evaluate(double t, std::span<const double> x, std::span<
   const double* q = x.data();
   const double* v = x.data() + n;
   // Contact (4.4, 4.8-4.11).
-  contact = contact_at(q[0], q[1], q[2]);
+  contact = contact_at(q);
   for (std::size_t i = 0; i < n; ++i) dx[i] = v[i];
   accelerate(t, q, v, contact, dx.data() + n, out);
 }
 
 CamFollowerSystem::PositionTerms CamFollowerSystem::position_terms(double, const double* q) const {
-  return contact_at(q[0], q[1], q[2]);
+  return contact_at(q);
 }
 
 void CamFollowerSystem::accelerations(double t, const double* q, const double* v,
@@ -184,14 +194,14 @@ void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
   // Torsional drive (reconstructed 4.4.1).
   const double theta_acc = (cs.torsional_stiffness_N_m_per_rad * (w * t - theta) +
                             cs.torsional_damping_N_m_s_per_rad * (w - w_c) -
-                            cs.bearing_damping_N_m_s_per_rad * w_c - torque) /
-                           d.total_inertia_kg_m2;
+                            cs.bearing_damping_N_m_s_per_rad * w_c - torque) *
+                           inverse_.inertia;
   // Translational system (4.12).
   const double y1_acc = (-cs.transverse_damping_N_s_per_m * v1 -
-                         cs.transverse_stiffness_N_per_m * y1 - fv + fp_static) /
-                        d.total_mass_kg;
+                         cs.transverse_stiffness_N_per_m * y1 - fv + fp_static) *
+                        inverse_.camshaft;
   const double follower_link = d.follower_damping_N_s_per_m * (v2 - v3) + fp.stiffness_N_per_m * (y2 - y3);
-  const double y2_acc = (-follower_link + fv - fp_static) / fp.roller_mass_kg;
+  const double y2_acc = (-follower_link + fv - fp_static) * inverse_.roller;
 
   double spring_on_follower;
   if (n == 7) {
@@ -203,14 +213,14 @@ void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
     const double f2 = c.damping_N_s_per_m[1] * (v5 - v6) + c.stiffness_N_per_m[1] * (y5 - y6);
     const double f1 = c.damping_N_s_per_m[0] * v6 + c.stiffness_N_per_m[0] * y6;
     spring_on_follower = f4;
-    acc[4] = (f4 - f3) / c.mass_kg[2];
-    acc[5] = (f3 - f2) / c.mass_kg[1];
-    acc[6] = (f2 - f1) / c.mass_kg[0];
+    acc[4] = (f4 - f3) * inverse_.chain[2];
+    acc[5] = (f3 - f2) * inverse_.chain[1];
+    acc[6] = (f2 - f1) * inverse_.chain[0];
   } else {
     spring_on_follower = params_.spring.stiffness_N_per_m * y3 + d.chain.total_damping_N_s_per_m * v3;
   }
   const double y3_acc =
-      (follower_link - spring_on_follower - fp.work_load_N - friction) / d.follower_mass_kg;
+      (follower_link - spring_on_follower - fp.work_load_N - friction) * inverse_.follower;
 
   acc[0] = theta_acc;
   acc[1] = y1_acc;

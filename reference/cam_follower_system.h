@@ -159,8 +159,9 @@ class CamFollowerSystem {
   // the forces into `forces`.
   void accelerate(double t, const double* q, const double* v, const ContactState& contact,
                   double* a, Forces& forces) const;
-  // The contact at cam angle theta with shaft and roller at y1, y2.
-  ContactState contact_at(double theta, double y1, double y2) const;
+  // The contact at positions q (cam angle theta = q[0], shaft y1 = q[1],
+  // roller y2 = q[2]).
+  ContactState contact_at(const double* q) const;
   LiftValues lift_at(double theta) const {
     return ideal_lift_ ? program_->at(theta) : lift_->at(theta);
   }
@@ -174,6 +175,15 @@ class CamFollowerSystem {
   std::vector<double> breaks_;  // acceleration steps of the lift [rad]
   DerivedProperties derived_;
   ContactStiffness stiffness_;  // K_h(R_c) of derived_.contact
+  // 1 / the masses and the inertia of the equations: the accelerations are
+  // products (a division would add its latency to every stage).
+  struct InverseMasses {
+    double inertia;     // 1 / I_c
+    double camshaft;    // 1 / M_c
+    double roller;      // 1 / M_r
+    double follower;    // 1 / M_f
+    double chain[3];    // 1 / M1, M2, M3
+  } inverse_{};
   std::size_t dof_;
 };
 

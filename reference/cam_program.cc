@@ -84,8 +84,8 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
   for (const Segment& seg : segments_) {
     const double beta = seg.end_rad - seg.start_rad;
     const double h = seg.kind == SegmentKind::rise ? seg.travel_m : -seg.travel_m;
-    pieces_.push_back({seg.end_rad, seg.start_rad, beta, beta * beta, beta * beta * beta, h,
-                       seg.start_level_m, seg.law.get()});
+    pieces_.push_back({seg.end_rad, seg.start_rad, 1.0 / beta, h / beta, h / (beta * beta),
+                       h / (beta * beta * beta), h, seg.start_level_m, seg.law.get()});
   }
 }
 

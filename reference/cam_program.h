@@ -61,14 +61,16 @@ class CamProgram final : public LiftProfile {
   bool is_upper_dwell(std::size_t index) const;
 
  private:
-  // What at() reads of a segment, precomputed from it (the same values the
-  // expressions below would compute from the Segment each time).
+  // What at() reads of a segment, precomputed from it: the law's
+  // derivatives in u = (theta - start) / beta scale to theta by h / beta^k,
+  // taken as products (no division in the right-hand side).
   struct Piece {
     double end_rad;
     double start_rad;
-    double beta;    // end_rad - start_rad
-    double beta2;   // beta * beta
-    double beta3;   // beta * beta * beta
+    double inverse_beta;  // 1 / (end_rad - start_rad)
+    double h_per_beta;    // h / beta
+    double h_per_beta2;   // h / beta^2
+    double h_per_beta3;   // h / beta^3
     double h;       // +travel for a rise, -travel for a return
     double start_level_m;
     const MotionLaw* law;  // null for a dwell
@@ -98,11 +100,11 @@ inline LiftValues CamProgram::at(double theta) const {
   const double w = wrap_angle(theta);
   const Piece& p = pieces_[piece_index(w)];
   if (!p.law) return {p.start_level_m, 0.0, 0.0, 0.0};
-  const double u_raw = (w - p.start_rad) / p.beta;
+  const double u_raw = (w - p.start_rad) * p.inverse_beta;
   const double u = u_raw < 0.0 ? 0.0 : (1.0 < u_raw ? 1.0 : u_raw);  // std::clamp(u_raw, 0, 1)
   const MotionValues m = p.law->at(u);
-  return {p.start_level_m + p.h * m.s, p.h * m.v / p.beta, p.h * m.a / p.beta2,
-          p.h * m.j / p.beta3};
+  return {p.start_level_m + p.h * m.s, m.v * p.h_per_beta, m.a * p.h_per_beta2,
+          m.j * p.h_per_beta3};
 }
 
 }  // namespace coscad

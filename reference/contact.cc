@@ -5,13 +5,15 @@
 namespace coscad {
 
 ContactStiffness::ContactStiffness(const ContactSpec& c)
-    : inverse_r1_(1.0 / c.roller_radius_m),
+    : r1_(c.roller_radius_m),
+      inverse_r1_(1.0 / c.roller_radius_m),
       four_r1_(4.0 * c.roller_radius_m),
       radius_cap_m_(c.radius_cap_m) {
   constexpr double load_N = 1.0;  // unit load of (4.11)
   const double q = load_N / c.length_m;
   b2_per_r_ = 1.13 * 1.13 * q * 2.0 * c.eta_m2_per_N;
   delta_scale_ = 0.638 * q * c.eta_m2_per_N;
+  four_per_b2_per_r_ = 4.0 / b2_per_r_;
 }
 
 double contact_stiffness(const ContactSpec& c, double r2) { return ContactStiffness(c)(r2); }

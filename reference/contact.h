@@ -32,8 +32,18 @@ class ContactStiffness {
   ContactStiffness() = default;
   explicit ContactStiffness(const ContactSpec& spec);
   double operator()(double cam_radius_m) const;
+  // 1/K_h [m/N] for the profile whose pitch curve (the roller centre's path)
+  // has curvature radius `pitch_radius_m`, the profile's being that less R1
+  // (the roller is R1). Then R = R1 R2 / (R1 + R2) = R1 R2 / rho_p, and for a
+  // convex R2 below the cap the log of (4.9) is
+  //   ln(4 R1 R2 / b^2) = ln(4 rho_p / (1.13^2 (P/l) 2 eta)):
+  // one logarithm and no reciprocals, which the right-hand side needs; any
+  // other R2 takes 1/operator()(R2). The same K_h as operator() to rounding.
+  double compliance_at_pitch_radius(double pitch_radius_m) const;
 
  private:
+  double r1_ = 0.0;            // R1
+  double four_per_b2_per_r_ = 0.0;  // 4 / (1.13^2 (P/l) 2 eta)
   double inverse_r1_ = 0.0;    // 1/R1
   double four_r1_ = 0.0;       // 4 R1
   double b2_per_r_ = 0.0;      // 1.13^2 (P/l) 2 eta
@@ -53,6 +63,14 @@ inline double ContactStiffness::operator()(double r2) const {
   const double r2_log = (r2 > 0.0 && r2 < radius_cap_m_) ? r2 : radius_cap_m_;
   const double delta = delta_scale_ * (2.0 / 3.0 + std::log(four_r1_ * r2_log / b2));
   return 1.0 / delta;
+}
+
+inline double ContactStiffness::compliance_at_pitch_radius(double rho_p) const {
+  const double r2 = rho_p - r1_;
+  if (r2 > 0.0 && r2 < radius_cap_m_) {
+    return delta_scale_ * (2.0 / 3.0 + std::log(four_per_b2_per_r_ * rho_p));
+  }
+  return 1.0 / (*this)(r2);
 }
 
 // Return-spring preload (4.6, 4.7): K_eq is K_f, K_h and K_vs in series and

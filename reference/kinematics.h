@@ -57,15 +57,27 @@ struct CamMassProperties {
 CamMassProperties cam_mass_properties(const CamParameters& cam, const LiftProfile& lift,
                                       double step_deg = 0.1);
 
-// The curvature is evaluated in every right-hand side: inline.
+// The roller centre's point in the follower's frame and the pitch curve's
+// curvature radius there, which every right-hand side needs: inline.
+struct PitchPoint {
+  double y;       // y0 + s
+  double p;       // ds - e: tan(phi) = p / y
+  double r2;      // y^2 + p^2: cos^2(phi) = y^2 / r2
+  double radius;  // pitch_curvature_radius
+};
+inline PitchPoint pitch_point(const CamGeometry& g, const LiftValues& l) {
+  PitchPoint pp;
+  pp.y = g.y0_m + l.s;
+  pp.p = l.ds - g.offset_m;
+  pp.r2 = pp.y * pp.y + pp.p * pp.p;
+  const double numerator = pp.r2 * std::sqrt(pp.r2);  // (y^2 + p^2)^(3/2), without pow
+  const double denominator = pp.y * pp.y + pp.p * (2.0 * l.ds - g.offset_m) - pp.y * l.d2s;
+  pp.radius = denominator == 0.0 ? std::numeric_limits<double>::infinity() : numerator / denominator;
+  return pp;
+}
+
 inline double pitch_curvature_radius(const CamGeometry& g, const LiftValues& l) {
-  const double y = g.y0_m + l.s;
-  const double p = l.ds - g.offset_m;
-  const double r2 = y * y + p * p;
-  const double numerator = r2 * std::sqrt(r2);  // (y^2 + p^2)^(3/2), without pow
-  const double denominator = y * y + p * (2.0 * l.ds - g.offset_m) - y * l.d2s;
-  if (denominator == 0.0) return std::numeric_limits<double>::infinity();
-  return numerator / denominator;
+  return pitch_point(g, l).radius;
 }
 
 inline double profile_curvature_radius(const CamGeometry& g, const LiftValues& l) {

@@ -40,6 +40,23 @@ TEST_CASE("contact stiffness falls as the cam flattens and is capped", "[contact
   CHECK(concave > 0.0);
 }
 
+TEST_CASE("compliance from the pitch radius is 1/K_h of the profile radius to rounding", "[contact]") {
+  // The right-hand side's form (one logarithm of rho_p) is an exact
+  // rearrangement of (4.8)-(4.11) for a convex profile below the cap; other
+  // profiles take (4.9) itself. Rounding of the two orders of operations:
+  // a few ulp of the compliance.
+  constexpr double kRoundingRtol = 1e-14;
+  const ContactStiffness k(kThesisContact);
+  const double r1 = kThesisContact.roller_radius_m;
+  // Convex (fast form), near the cap, at and beyond the cap, concave, undercut, flat.
+  for (double profile_m : {0.002, 0.0381, 0.2, 0.999, 1.0, 1.5, 40.0, -0.05, -0.5,
+                           -0.5 * r1, std::numeric_limits<double>::infinity()}) {
+    const double rho_p = profile_m + r1;
+    INFO("profile radius " << profile_m << " m");
+    CHECK(k.compliance_at_pitch_radius(rho_p) == Approx(1.0 / k(profile_m)).epsilon(kRoundingRtol));
+  }
+}
+
 TEST_CASE("preload (4.7) and section 5.5's equivalent follower stiffness", "[contact]") {
   const CamFollowerSystem sys(thesis_basic_parameters());
   const DerivedProperties& d = sys.derived();
