@@ -63,7 +63,22 @@ int run_simulate(const CommonOptions& o) {
   const std::string warning = rk4_stability_warning(c);
   if (!warning.empty()) fmt::print(stderr, "coscad: warning: {}\n", warning);
   const SimulationResult r = simulate_case(c);
-  const nlohmann::json j = simulation_to_json(r, !o.no_timing);
+  nlohmann::json j = simulation_to_json(r, !o.no_timing);
+  if (o.repeat > 1) {
+    // Timing runs: each must give the first's results (determinism), and
+    // their wall times are recorded; the first run's are the outputs.
+    const std::string first = simulation_to_json(r, false).dump();
+    nlohmann::json times = nlohmann::json::array({r.wall_time_s});
+    for (std::size_t k = 1; k < o.repeat; ++k) {
+      const SimulationResult again = simulate_case(c);
+      if (simulation_to_json(again, false).dump() != first) {
+        throw std::runtime_error("simulate --repeat: run " + std::to_string(k + 1) +
+                                 " differs from the first (the same case must give the same bits)");
+      }
+      times.push_back(again.wall_time_s);
+    }
+    if (!o.no_timing) j["solver"]["wall_time_repeats_s"] = times;
+  }
   // Everything is computed before anything is written.
   const std::string json_text = j.dump(2) + "\n";
   const std::string csv_text = o.csv.empty() ? "" : trace_csv(r);

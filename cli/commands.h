@@ -14,6 +14,9 @@ struct CommonOptions {
   std::string json;
   std::string csv;
   bool no_timing = false;
+  // simulate: runs of the case in this process (timing: the first pays for
+  // first-touch memory, the later ones show the steady state).
+  std::size_t repeat = 1;
 };
 
 struct ValidateOptions {

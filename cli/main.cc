@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
   add_case_options(simulate, simulate_opts);
   simulate->add_option("--csv", simulate_opts.csv, "write the reported cycle's trace as CSV");
   simulate->add_flag("--no-timing", simulate_opts.no_timing, "leave the wall time out of the JSON (byte-for-byte runs)");
+  simulate->add_option("--repeat", simulate_opts.repeat,
+                       "run the case N times in this process and record each run's wall time "
+                       "(solver.wall_time_repeats_s); the runs must agree to the bit, the first is written")
+      ->check(CLI::Range(1, 1000));
   coscad::cli::MonteCarloCliOptions mc_opts;
   CLI::App* montecarlo = app.add_subcommand("montecarlo", "criteria statistics over lift-error realisations");
   add_case_options(montecarlo, mc_opts.common);

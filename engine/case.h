@@ -19,6 +19,10 @@ struct SolverSettings {
   double rtol = 1e-8;          // rk45, cvode
   double atol = 1e-12;         // rk45, cvode; every state (rad, m, rad/s, m/s)
   std::string cvode_method = "bdf";  // bdf or adams
+  // rk45's step-size controller: Lund stabilisation beta of the PI form
+  // (solvers/rk45_integrator.h); 0.04 is DOPRI5's, 0 the plain I controller
+  // of scipy's solve_ivp and MATLAB's ode45.
+  double rk45_beta = 0.04;
 };
 
 // Manufacturing lift error (thesis 4.5, 5.3): none, simulated, inspection

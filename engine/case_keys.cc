@@ -315,6 +315,9 @@ const std::vector<KeyDef>& registry() {
                        [](Case& c) -> double& { return c.solver.rtol; }));
     k.push_back(number("solver.atol", "(absolute, every state in SI, rk45 and cvode)", {0.0, 1.0, true, false}, "",
                        [](Case& c) -> double& { return c.solver.atol; }));
+    k.push_back(number("solver.rk45_beta", "(dimensionless; rk45 step-size controller: 0.04 DOPRI5's PI, 0 the I controller of scipy and ode45)",
+                       {0.0, 0.2, false, false}, "",
+                       [](Case& c) -> double& { return c.solver.rk45_beta; }));
     {
       KeyDef d{"solver.cvode_method", Type::text, "", {}, {"bdf", "adams"}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) { c.solver.cvode_method = std::get<std::string>(v); };

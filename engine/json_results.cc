@@ -100,6 +100,7 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
     j["solver"]["rtol"] = s.rtol;
     j["solver"]["atol"] = s.atol;
     if (s.method == "cvode") j["solver"]["cvode_method"] = s.cvode_method;
+    if (s.method == "rk45") j["solver"]["rk45_beta"] = s.rk45_beta;
   }
   // Events of the reported cycle: lift-off and re-contact angles, and the
   // count per segment.

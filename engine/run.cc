@@ -188,6 +188,7 @@ SimulationResult simulate_case(const Case& c) {
           Rk45Options o;
           o.rtol = c.solver.rtol;
           o.atol = c.solver.atol;
+          o.beta = c.solver.rk45_beta;
           o.max_steps = 100'000'000;
           r.stats = Rk45Integrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
         } else {

@@ -43,6 +43,10 @@ expect_failure("coscad: error: --set: solver.rtol: expected a number in (0, 0.1]
   simulate --set solver.method=rk45 --set solver.rtol=-1 --json out.json)
 expect_failure("coscad: error: study: expected one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs, got 'fourier'"
   study fourier --json out.json)
+expect_failure("--repeat: Value 0 not in range 1 to 1000"
+  simulate --repeat 0 --json out.json)
+expect_failure("coscad: error: --set: solver.rk45_beta: expected a number in [0, 0.2]"
+  simulate --set solver.method=rk45 --set solver.rk45_beta=-0.1 --json out.json)
 expect_failure("--samples: Value 0 not in range 1 to 10000000"
   study surge_pairs --samples 0 --json out.json)
 expect_failure("coscad: error: --set: speed_rpm: expected a number in (0, 100000] rpm, got the text 'fast'"

@@ -50,6 +50,7 @@ const std::vector<BadSet> kBadAssignments = {
     {"solver.atol=-1e-9",
      "--set: solver.atol: expected a number in (0, 1] (absolute, every state in SI, rk45 and cvode), got -1e-09"},
     {"solver.cvode_method=gear", "--set: solver.cvode_method: expected one of bdf adams, got 'gear'"},
+    {"solver.rk45_beta=0.3", "--set: solver.rk45_beta: expected a number in [0, 0.2] (dimensionless; rk45 step-size controller: 0.04 DOPRI5's PI, 0 the I controller of scipy and ode45), got 0.3"},
     {"lift_error.smoothing=-1",
      "--set: lift_error.smoothing: expected a number in [0, 1e+09] (dimensionless; default 35 simulated, 0 "
      "inspection), got -1"},
