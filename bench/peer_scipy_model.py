@@ -21,7 +21,7 @@ step-size controller, which is what solve_ivp users do).
 
 Used by bench/peer_scipy, and runnable on its own as a worker:
     /usr/bin/python3 bench/peer_scipy_model.py --rtol 1e-8 --atol 1e-12 \
-        --cycles 3 --out result.json
+        --cycles 3 [--repeat N] --out result.json
 which writes the third-cycle trace, the criteria and the in-process time.
 """
 
@@ -352,8 +352,21 @@ def main(argv):
     ap.add_argument("--atol", type=float, default=1e-12)
     ap.add_argument("--cycles", type=int, default=3)
     ap.add_argument("--out", default="-", help="result JSON file, - for stdout")
+    ap.add_argument("--repeat", type=int, default=1,
+                    help="run the simulation N times in this process; wall_time_repeats_s lists "
+                         "each run's time (the first run's results are written)")
     a = ap.parse_args(argv)
-    r = simulate(make_model(), a.rtol, a.atol, a.cycles)
+    if a.repeat < 1:
+        ap.error(f"--repeat: expected an integer >= 1, got {a.repeat}")
+    model = make_model()
+    r = simulate(model, a.rtol, a.atol, a.cycles)
+    times = [r["wall_time_s"]]
+    for _ in range(a.repeat - 1):
+        again = simulate(model, a.rtol, a.atol, a.cycles)
+        if again["criteria"] != r["criteria"]:
+            raise RuntimeError("a repeated run gave different criteria")
+        times.append(again["wall_time_s"])
+    r["wall_time_repeats_s"] = times
     text = json.dumps(r)
     if a.out == "-":
         sys.stdout.write(text + "\n")
