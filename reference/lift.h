@@ -41,8 +41,12 @@ inline double wrap_angle(double theta_rad) {
   constexpr double kFastTurns = 1e6;
   constexpr double kMargin = 1e-6;
   if (theta_rad > 0.0 && theta_rad < kFastTurns * two_pi) {
-    const double q = theta_rad * (1.0 / two_pi);
-    const double k = static_cast<double>(static_cast<long long>(q));  // floor of q > 0
+    const double q = theta_rad * (1.0 / two_pi);  // >= 1 here
+    // floor(q) as the nearest integer to q - 1/2 (exact for q >= 1), rounded
+    // by adding and taking off 2^52: three additions, no conversions. A q
+    // that is an integer (a tie) fails the margin test below either way.
+    constexpr double kRound = 4503599627370496.0;  // 2^52
+    const double k = ((q - 0.5) + kRound) - kRound;
     const double f = q - k;
     if (f > kMargin && f < 1.0 - kMargin) return theta_rad - two_pi * k;
   }

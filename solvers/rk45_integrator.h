@@ -438,24 +438,29 @@ class Rk45Integrator {
       }
       const double h_step = t_next - t;
       double* const g_fused = fused_events ? w.g_new.data() : nullptr;
-      double err;
+      double err2;  // err^2
       if constexpr (SecondOrderSplitSystem<System>) {
-        err = attempt_step_split(system, t, h_step, t_next, x, w, g_fused);
+        err2 = attempt_step_split(system, t, h_step, t_next, x, w, g_fused);
       } else {
-        err = attempt_step(system, t, h_step, t_next, x, w, g_fused);
+        err2 = attempt_step(system, t, h_step, t_next, x, w, g_fused);
       }
       stats.rhs_evaluations += kStagesPerStep;
 
       double h_new = h_step;
       if (!fixed) {
-        const double fac_err = std::pow(err, expo);
-        if (!(err <= 1.0)) {
+        // err^-expo from err^2 itself: no square root or division before
+        // the power on the path every later stage waits on.
+        const double inverse_fac_err = std::pow(err2, -0.5 * expo);
+        if (!(err2 <= 1.0)) {  // err <= 1
           ++stats.rejected_steps;
-          h = h_step * std::clamp(o.safety / fac_err, o.min_factor, 1.0);
+          h = h_step * std::clamp(o.safety * inverse_fac_err, o.min_factor, 1.0);
           last_rejected = true;
           continue;
         }
-        const double factor = o.safety / fac_err * std::pow(err_old, o.beta);
+        const double err = std::sqrt(err2);
+        // beta = 0 (the I controller): err_old^0 is exactly 1.
+        const double stabiliser = o.beta == 0.0 ? 1.0 : std::pow(err_old, o.beta);
+        const double factor = o.safety * inverse_fac_err * stabiliser;
         h_new = h_step * std::clamp(factor, o.min_factor, o.max_factor);
         if (last_rejected) h_new = std::min(h_new, h_step);
         err_old = std::max(err, kMinErrOld);
@@ -692,17 +697,20 @@ class Rk45Integrator {
     }
   }
 
-  double error_norm(std::span<const double> x, std::span<const double> x_new,
-                    std::span<const double> e) const {
+  // err^2, the mean of the squared scaled errors (the controller takes its
+  // power directly; err itself is its square root). Two running sums, even
+  // and odd components, halve the chain of additions the next step waits on.
+  double error_mean_square(std::span<const double> x, std::span<const double> x_new,
+                           std::span<const double> e) const {
     if (x.empty()) return 0.0;
-    double sum = 0.0;
+    double sum[2] = {0.0, 0.0};
     for (std::size_t i = 0; i < x.size(); ++i) {
       const double sk =
           options_.atol + options_.rtol * std::max(std::abs(x[i]), std::abs(x_new[i]));
       const double r = rk45_detail::scaled(e[i], sk);
-      sum += r * r;
+      sum[i % 2] += r * r;
     }
-    return std::sqrt(sum / static_cast<double>(x.size()));
+    return (sum[0] + sum[1]) * (1.0 / static_cast<double>(x.size()));
   }
 
   // Row of the tableau: a[Row] for Row = 1..6, e (the error weights) for kErrorRow.
@@ -865,7 +873,7 @@ class Rk45Integrator {
     const bool finite = combine<kErrorRow, false>(w.xs.data(), nullptr, h, n, k,
                                                   std::make_index_sequence<T::kStages>{});
     if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], n, t, h, t_next, x);
-    return error_norm(x, w.x_new, w.xs);
+    return error_mean_square(x, w.x_new, w.xs);
   }
 
   // attempt_step for a SecondOrderSplitSystem, with the same arithmetic and
@@ -901,7 +909,7 @@ class Rk45Integrator {
     const bool finite = combine<kErrorRow, false>(w.xs.data(), nullptr, h, twice(n), k,
                                                   std::make_index_sequence<T::kStages>{});
     if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], x.size(), t, h, t_next, x);
-    return error_norm(x, w.x_new, w.xs);
+    return error_mean_square(x, w.x_new, w.xs);
   }
 
   // Stages I and I + 1 of attempt_step_split; n = x.size() / 2.

@@ -15,7 +15,8 @@ class Cycloidal final : public MotionLaw {
     constexpr double two_pi = 2.0 * std::numbers::pi;
     const double s = std::sin(two_pi * u);
     const double c = std::cos(two_pi * u);
-    return {u - s / two_pi, 1.0 - c, two_pi * s, two_pi * two_pi * c};
+    constexpr double inverse_two_pi = 1.0 / two_pi;  // a product: the lift waits on it in every stage
+    return {u - s * inverse_two_pi, 1.0 - c, two_pi * s, two_pi * two_pi * c};
   }
 };
 
