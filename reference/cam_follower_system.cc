@@ -85,10 +85,10 @@ SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) cons
   s.ideal_lift_m = ideal.s;
   s.follower_accel_m_per_s2 = f.follower_accel_m_per_s2;
   s.vertical_force_N = f.vertical_N;
-  s.contact_force_N = f.vertical_N / std::sqrt(contact.cos2_phi);  // F_c = F_v / cos(phi) (4.5)
+  s.contact_force_N = f.vertical_N / std::sqrt(contact.cos2_phi());  // F_c = F_v / cos(phi) (4.5)
   s.pressure_angle_rad = std::atan(contact.tan_phi);
   s.cam_torque_N_m = f.torque_N_m;
-  s.contact_stiffness_N_per_m = contact.stiffness_N_per_m;
+  s.contact_stiffness_N_per_m = contact.stiffness_N_per_m();
   s.friction_force_N = f.friction_N;
   return s;
 }
@@ -100,11 +100,12 @@ CamFollowerSystem::ContactState CamFollowerSystem::contact_at(const double* q) c
   const PitchPoint pp = pitch_point(d.geometry, c.lift);
   c.tan_phi = pp.p / pp.y;
   const double y_sq = pp.y * pp.y;
-  c.cos2_phi = y_sq / pp.r2;
+  c.y_sq = y_sq;
+  c.r2 = pp.r2;
   // K_h cos^2(phi) (s + y1 - y2) with one division after the logarithm of
-  // K_h (the chain every stage waits on); K_h itself on the side.
+  // K_h (the chain every stage waits on).
   const double compliance = stiffness_.compliance_at_pitch_radius(pp.radius);
-  c.stiffness_N_per_m = 1.0 / compliance;
+  c.compliance_m_per_N = compliance;
   c.unclamped_force_N = y_sq * (c.lift.s + q[1] - q[2]) / (pp.r2 * compliance) + d.preload_N;
   return c;
 }

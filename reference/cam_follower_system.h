@@ -125,9 +125,14 @@ class CamFollowerSystem {
   struct ContactState {
     LiftValues lift;
     double tan_phi;
-    double cos2_phi;
-    double stiffness_N_per_m;  // K_h
-    double unclamped_force_N;  // g0 = K_h cos^2(phi) (s + y1 - y2) + F_p
+    // cos^2(phi) = y_sq / r2 and K_h = 1 / compliance, taken only where a
+    // sample reads them (two divisions off every right-hand side).
+    double y_sq;                // (y0 + s)^2
+    double r2;                  // (y0 + s)^2 + (ds - e)^2
+    double compliance_m_per_N;  // 1 / K_h
+    double unclamped_force_N;   // g0 = K_h cos^2(phi) (s + y1 - y2) + F_p
+    double cos2_phi() const { return y_sq / r2; }
+    double stiffness_N_per_m() const { return 1.0 / compliance_m_per_N; }
   };
   using PositionTerms = ContactState;
   PositionTerms position_terms(double t, const double* q) const;
