@@ -912,6 +912,20 @@ class Rk45Integrator {
     return error_mean_square(x, w.x_new, w.xs);
   }
 
+  // out[q] = in[q] for q < n, two at a time: with n fixed at compile time
+  // these are plain loads and stores, where std::copy (and a plain loop,
+  // which GCC turns back into one) calls memmove: 4 % of the basic case, in
+  // six calls per step (measured).
+  template <class Half>
+  static void copy_half(double* out, const double* in, Half n) {
+    std::size_t q = 0;
+    for (; q + 2 <= n; q += 2) {
+      const Pair v = load_pair(in + q);
+      std::memcpy(out + q, &v, sizeof v);
+    }
+    if (q < n) out[q] = in[q];
+  }
+
   // Stages I and I + 1 of attempt_step_split; n = x.size() / 2.
   template <int I, SecondOrderSplitSystem System, class Half>
   static void split_pair(const System& system, double t, double h, double t_next,
@@ -930,7 +944,7 @@ class Rk45Integrator {
     finite = combine<I, true>(xi + n, x.data() + n, h, n, kv, std::make_index_sequence<I>{}) &&
              finite;
     if (!finite) stage_state_failure<I>(xi, k, t, h, t_next, x);
-    std::copy(xi + n, xi + size, k[I]);
+    copy_half(k[I], xi + n, n);
     // Stage J's positions; then both stages' position terms, side by side.
     const bool positions_finite =
         combine<J, true>(xj, x.data(), h, n, k, std::make_index_sequence<J>{});
@@ -943,7 +957,7 @@ class Rk45Integrator {
     finite = combine<J, true>(xj + n, x.data() + n, h, n, kv, std::make_index_sequence<J>{}) &&
              positions_finite;
     if (!finite) stage_state_failure<J>(xj, k, t, h, t_next, x);
-    std::copy(xj + n, xj + size, k[J]);
+    copy_half(k[J], xj + n, n);
     system.accelerations(tj, xj, xj + n, terms_j, k[J] + n);
     if constexpr (last && SplitWithEventValues<System>) {
       if (g) system.values_with(tj, std::span<const double>(xj, size), terms_j,
