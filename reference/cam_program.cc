@@ -85,7 +85,8 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     const double beta = seg.end_rad - seg.start_rad;
     const double h = seg.kind == SegmentKind::rise ? seg.travel_m : -seg.travel_m;
     pieces_.push_back({seg.end_rad, seg.start_rad, 1.0 / beta, h / beta, h / (beta * beta),
-                       h / (beta * beta * beta), h, seg.start_level_m, seg.law.get()});
+                       h / (beta * beta * beta), h, seg.start_level_m, seg.law.get(),
+                       seg.law ? seg.law->closed_form() : ClosedForm{}});
   }
 }
 

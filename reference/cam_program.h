@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "reference/lift.h"
+#include "reference/motion/closed_forms.h"
 #include "reference/motion/motion_law.h"
 
 namespace coscad {
@@ -74,6 +75,7 @@ class CamProgram final : public LiftProfile {
     double h;       // +travel for a rise, -travel for a return
     double start_level_m;
     const MotionLaw* law;  // null for a dwell
+    ClosedForm form;       // law->closed_form(): evaluated inline when it is one
   };
   std::size_t piece_index(double w) const;  // w in [0, 2 pi)
 
@@ -102,7 +104,9 @@ inline LiftValues CamProgram::at(double theta) const {
   if (!p.law) return {p.start_level_m, 0.0, 0.0, 0.0};
   const double u_raw = (w - p.start_rad) * p.inverse_beta;
   const double u = u_raw < 0.0 ? 0.0 : (1.0 < u_raw ? 1.0 : u_raw);  // std::clamp(u_raw, 0, 1)
-  const MotionValues m = p.law->at(u);
+  const MotionValues m = p.form.kind != ClosedForm::Kind::kNone
+                            ? motion::closed_form_values(p.form, u)
+                            : p.law->at(u);
   return {p.start_level_m + p.h * m.s, m.v * p.h_per_beta, m.a * p.h_per_beta2,
           m.j * p.h_per_beta3};
 }

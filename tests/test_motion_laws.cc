@@ -7,8 +7,10 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "reference/input_error.h"
+#include "reference/motion/closed_forms.h"
 #include "reference/motion/motion_law.h"
 
 using namespace coscad;
@@ -157,6 +159,35 @@ TEST_CASE("a user polynomial with the 3-4-5 coefficients is the 3-4-5 law", "[mo
     CHECK(std::abs(user->at(u).s - ref->at(u).s) <= kSameLawAtol);
     CHECK(std::abs(user->at(u).a - ref->at(u).a) <= kSameLawAtol);
     CHECK(std::abs(user->at(u).j - ref->at(u).j) <= kSameLawAtol);
+  }
+}
+
+TEST_CASE("the closed forms the cam program evaluates inline are the laws' own values, to the bit",
+          "[motion]") {
+  using Kind = ClosedForm::Kind;
+  const std::map<std::string, Kind> expected = {
+      {"parabolic", Kind::kNone},          {"simple_harmonic", Kind::kSimpleHarmonic},
+      {"cycloidal", Kind::kCycloidal},     {"modified_trapezoidal", Kind::kNone},
+      {"polynomial_345", Kind::kPolynomial}, {"polynomial_4567", Kind::kPolynomial},
+      {"modified_sine", Kind::kNone},      {"user_polynomial", Kind::kPolynomial}};
+  const std::vector<double> user_c = {0.0, 0.5, 1.5, -1.0};
+  for (std::string_view name : motion_law_names()) {
+    INFO(name);
+    const MotionLawPtr law = name == "user_polynomial" ? make_motion_law(name, user_c)
+                                                        : make_motion_law(name);
+    const ClosedForm form = law->closed_form();
+    REQUIRE(expected.count(std::string(name)) == 1);
+    CHECK(form.kind == expected.at(std::string(name)));
+    if (form.kind == Kind::kNone) continue;
+    if (form.kind == Kind::kPolynomial) CHECK(form.coefficients.size() >= 2);
+    for (int i = 0; i <= 1000; ++i) {
+      const double u = i / 1000.0;
+      const MotionValues a = law->at(u), b = motion::closed_form_values(form, u);
+      CHECK(a.s == b.s);
+      CHECK(a.v == b.v);
+      CHECK(a.a == b.a);
+      CHECK(a.j == b.j);
+    }
   }
 }
 

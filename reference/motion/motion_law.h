@@ -27,12 +27,23 @@ struct MotionValues {
   double j = 0.0;
 };
 
+// A law that is one of the closed forms of closed_forms.h: which one, and
+// for a polynomial its coefficients (owned by the law).
+struct ClosedForm {
+  enum class Kind { kNone, kCycloidal, kSimpleHarmonic, kPolynomial };
+  Kind kind = Kind::kNone;
+  std::span<const double> coefficients;  // kPolynomial: c_k of s(u) = sum c_k u^k
+};
+
 class MotionLaw {
  public:
   virtual ~MotionLaw() = default;
   virtual std::string_view name() const = 0;
   // u is clamped to [0, 1] by the caller (the cam program).
   virtual MotionValues at(double u) const = 0;
+  // kNone, or the closed form at() evaluates (to the bit): the cam program
+  // then evaluates it inline, without the virtual call.
+  virtual ClosedForm closed_form() const { return {}; }
   // Interior u in (0, 1) where the acceleration steps (parabolic: 1/2).
   virtual std::vector<double> acceleration_steps() const { return {}; }
 };

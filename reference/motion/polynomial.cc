@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "reference/input_error.h"
+#include "reference/motion/closed_forms.h"
 #include "reference/motion/laws.h"
 
 namespace coscad::motion {
@@ -16,18 +17,8 @@ class Polynomial final : public MotionLaw {
  public:
   Polynomial(std::string name, std::vector<double> c) : name_(std::move(name)), c_(std::move(c)) {}
   std::string_view name() const override { return name_; }
-  MotionValues at(double u) const override {
-    // Simultaneous Horner scheme: p1, p2, p3 accumulate s', s''/2!, s'''/3!.
-    double p0 = 0.0, p1 = 0.0, p2 = 0.0, p3 = 0.0;
-    for (std::size_t k = c_.size(); k-- > 0;) {
-      p3 = p3 * u + p2;
-      p2 = p2 * u + p1;
-      p1 = p1 * u + p0;
-      p0 = p0 * u + c_[k];
-    }
-    MotionValues r{p0, p1, 2.0 * p2, 6.0 * p3};
-    return r;
-  }
+  MotionValues at(double u) const override { return polynomial_values(c_, u); }
+  ClosedForm closed_form() const override { return {ClosedForm::Kind::kPolynomial, c_}; }
 
  private:
   std::string name_;

@@ -1,10 +1,7 @@
 // Simple harmonic motion: s = (1 - cos(pi u)) / 2; Cv = pi/2,
 // Ca = pi^2/2 = 4.9348 (Table 6.1a: 1.23). The acceleration steps at both
 // ends (infinite jerk at the dwell transitions).
-#include <numbers>
-
-#include <cmath>
-
+#include "reference/motion/closed_forms.h"
 #include "reference/motion/laws.h"
 
 namespace coscad::motion {
@@ -13,12 +10,8 @@ namespace {
 class SimpleHarmonic final : public MotionLaw {
  public:
   std::string_view name() const override { return "simple_harmonic"; }
-  MotionValues at(double u) const override {
-    constexpr double pi = std::numbers::pi;
-    const double c = std::cos(pi * u);
-    const double s = std::sin(pi * u);
-    return {0.5 * (1.0 - c), 0.5 * pi * s, 0.5 * pi * pi * c, -0.5 * pi * pi * pi * s};
-  }
+  MotionValues at(double u) const override { return simple_harmonic_values(u); }
+  ClosedForm closed_form() const override { return {ClosedForm::Kind::kSimpleHarmonic, {}}; }
 };
 
 }  // namespace
