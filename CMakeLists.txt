@@ -26,6 +26,7 @@ find_package(fmt REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+include(cmake/instruction_set.cmake)
 # GCC 12 reports false -Wrestrict positives inside libstdc++ string
 # concatenation (GCC bug 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -82,6 +83,7 @@ add_library(coscad_engine
   engine/sweep.cc
 )
 find_package(Threads REQUIRED)
+target_compile_definitions(coscad_engine PRIVATE COSCAD_INSTRUCTION_SET="${COSCAD_ISA_RESOLVED}")
 target_link_libraries(coscad_engine
   PUBLIC coscad_reference coscad_solvers nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE tomlplusplus::tomlplusplus)

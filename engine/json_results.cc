@@ -92,6 +92,9 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
       {"rhs_evaluations", r.stats.rhs_evaluations},
       {"events", r.events_located},
       {"reported_cycle", r.resolved.cycles},
+      // The build's instruction set (cmake/instruction_set.cmake): results
+      // agree to the bit only between builds with the same one.
+      {"instruction_set", COSCAD_INSTRUCTION_SET},
   };
   if (include_timing) j["solver"]["wall_time_s"] = r.wall_time_s;
   if (s.method == "rk4") {

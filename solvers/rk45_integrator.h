@@ -122,6 +122,10 @@
 
 #include "solvers/ode_system.h"
 
+#ifdef __FMA__
+#include <immintrin.h>
+#endif
+
 namespace coscad {
 
 // The DOPRI5 coefficients (see the table above), row i of a for stage i.
@@ -723,11 +727,28 @@ class Rk45Integrator {
   }
   template <int Row, std::size_t J, class V>
   static void add_term(V& sum, V kjq) {
-    if constexpr (coefficient<Row>(J) != 0.0) sum += coefficient<Row>(J) * kjq;
+    if constexpr (coefficient<Row>(J) != 0.0) sum = multiply_add(V{} + coefficient<Row>(J), kjq, sum);
   }
   template <std::size_t>
   using StageDerivative = const double* __restrict;
   using Pair = double __attribute__((vector_size(16)));  // two lanes, each its own IEEE double
+  // a b + c: one rounding (a fused multiply-add) where the target has FMA,
+  // two elsewhere; the same in every lane and in the scalar tail, so the
+  // stages' values do not depend on how a size splits into pairs.
+  static double multiply_add(double a, double b, double c) {
+#ifdef __FMA__
+    return std::fma(a, b, c);
+#else
+    return a * b + c;
+#endif
+  }
+  static Pair multiply_add(Pair a, Pair b, Pair c) {
+#ifdef __FMA__
+    return _mm_fmadd_pd(a, b, c);
+#else
+    return a * b + c;
+#endif
+  }
   static Pair load_pair(const double* p) {
     Pair v;
     std::memcpy(&v, p, sizeof v);
@@ -752,7 +773,7 @@ class Rk45Integrator {
       (add_term<Row, J>(sum, load_pair(kj + q)), ...);
       Pair v;
       if constexpr (WithBase) {
-        v = load_pair(base + q) + hh * sum;
+        v = multiply_add(hh, sum, load_pair(base + q));
       } else {
         v = hh * sum;
       }
@@ -763,7 +784,7 @@ class Rk45Integrator {
     for (; q < n; ++q) {
       double sum = 0.0;
       (add_term<Row, J>(sum, kj[q]), ...);
-      const double v = WithBase ? base[q] + h * sum : h * sum;
+      const double v = WithBase ? multiply_add(h, sum, base[q]) : h * sum;
       out[q] = v;
       tail += v - v;
     }

@@ -38,7 +38,7 @@ add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.cmake)
 add_test(NAME cli_simulate_outputs COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_outputs
-  -DCASES=${PROJECT_SOURCE_DIR}/data/cases
+  -DCASES=${PROJECT_SOURCE_DIR}/data/cases -DISA=${COSCAD_ISA_RESOLVED}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_simulate_outputs.cmake)
 add_test(NAME cli_compare COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare

@@ -27,6 +27,11 @@ foreach(path "rms_deviation_m_per_s2" "peak_deviation_m_per_s2;rise" "contact_fo
     message(FATAL_ERROR "criteria.${path} missing: ${e}")
   endif()
 endforeach()
+# The build's instruction set (cmake/instruction_set.cmake), as configured.
+string(JSON isa GET "${a}" solver instruction_set)
+if(NOT isa STREQUAL "${ISA}")
+  message(FATAL_ERROR "solver.instruction_set: ${isa}, but the build was configured for ${ISA}")
+endif()
 string(JSON motion GET "${a}" case program motion)
 if(NOT motion STREQUAL "cycloidal")
   message(FATAL_ERROR "resolved case motion: ${motion}")
