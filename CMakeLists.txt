@@ -80,6 +80,7 @@ add_library(coscad_engine
   engine/montecarlo.cc
   engine/jump_speed.cc
   engine/distributed.cc
+  engine/process_memory.cc
   engine/sweep.cc
 )
 find_package(Threads REQUIRED)

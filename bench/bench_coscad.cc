@@ -16,6 +16,7 @@
 
 #include "engine/case_keys.h"
 #include "engine/montecarlo.h"
+#include "engine/process_memory.h"
 #include "engine/run.h"
 #include "reference/cam_follower_system.h"
 #include "reference/motion/motion_law.h"
@@ -94,4 +95,13 @@ BENCHMARK(montecarlo)->Arg(200)->Arg(1000)->Unit(benchmark::kSecond)->Iterations
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// BENCHMARK_MAIN, with the CLI's memory policy (engine/process_memory.h), so
+// an iteration costs what a run in `coscad` costs.
+int main(int argc, char** argv) {
+  coscad::keep_freed_memory();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,7 +1,6 @@
 // coscad: the command-line program, a thin layer over engine/, validation/
 // and reports/. Verbs: theory, simulate, validate (README).
 #include <cstdio>
-#include <malloc.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -11,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "engine/distributed.h"
+#include "engine/process_memory.h"
 #include "engine/run.h"
 #include "reference/input_error.h"
 
@@ -20,24 +20,10 @@ struct DistributedSession {
   DistributedSession(int* argc, char*** argv) { coscad::distributed_init(argc, argv); }
   ~DistributedSession() { coscad::distributed_finalize(); }
 };
-// Keep freed memory for reuse: glibc malloc would hand a result's buffers
-// (0.8 MB for a basic simulation) back to the kernel on free (mmap above its
-// threshold, heap trimming), and the next run of a sweep, a Monte Carlo or
-// --repeat would take its first-touch page faults again (about 200 per run,
-// 11 us each on the development VM, 12 % of a basic RK45 run). Allocations
-// up to 32 MB (the largest threshold glibc accepts) come from the heap, and
-// the heap is trimmed only above 512 MB free: freed memory stays with the
-// process, for its next allocations, until exit.
-void keep_freed_memory() {
-  constexpr int kMmapThreshold = 32 << 20;
-  constexpr int kTrimThreshold = 512 << 20;
-  mallopt(M_MMAP_THRESHOLD, kMmapThreshold);
-  mallopt(M_TRIM_THRESHOLD, kTrimThreshold);
-}
 }  // namespace
 
 int main(int argc, char** argv) {
-  keep_freed_memory();
+  coscad::keep_freed_memory();  // many runs in one process: no page faults after the first
   DistributedSession session(&argc, &argv);
   CLI::App app{"coscad: cam-follower system dynamics (COSCAD reference implementation)"};
   app.require_subcommand(1);
