@@ -104,9 +104,7 @@ inline LiftValues CamProgram::at(double theta) const {
   if (!p.law) return {p.start_level_m, 0.0, 0.0, 0.0};
   const double u_raw = (w - p.start_rad) * p.inverse_beta;
   const double u = u_raw < 0.0 ? 0.0 : (1.0 < u_raw ? 1.0 : u_raw);  // std::clamp(u_raw, 0, 1)
-  const MotionValues m = p.form.kind != ClosedForm::Kind::kNone
-                            ? motion::closed_form_values(p.form, u)
-                            : p.law->at(u);
+  const MotionValues m = motion::law_values(p.form, *p.law, u);
   return {p.start_level_m + p.h * m.s, m.v * p.h_per_beta, m.a * p.h_per_beta2,
           m.j * p.h_per_beta3};
 }

@@ -35,6 +35,10 @@
 // accepted step may not grow. The first step comes from Hairer's algorithm
 // (II.4, "starting step size", one extra rhs probe) unless initial_step is set.
 // The last step is stretched by up to 1 % to land on t_end (as DOPRI5 does).
+// Stage sums: each term of x + h sum_j a_ij k_j (and of the error estimate)
+// is a product and a sum, fused into one rounding (an FMA) where the target
+// has FMA (cmake/instruction_set.cmake), rounded twice elsewhere; the same in
+// every component either way.
 // Fixed-step mode (fixed_step > 0): every step is t_seg + k fixed_step (t_seg
 // is t0 or the last event time), no error control; for order studies.
 //
@@ -727,6 +731,7 @@ class Rk45Integrator {
   }
   template <int Row, std::size_t J, class V>
   static void add_term(V& sum, V kjq) {
+    // V{} + c: the coefficient in every lane of V (c itself for a double).
     if constexpr (coefficient<Row>(J) != 0.0) sum = multiply_add(V{} + coefficient<Row>(J), kjq, sum);
   }
   template <std::size_t>

@@ -182,7 +182,7 @@ TEST_CASE("the closed forms the cam program evaluates inline are the laws' own v
     if (form.kind == Kind::kPolynomial) CHECK(form.coefficients.size() >= 2);
     for (int i = 0; i <= 1000; ++i) {
       const double u = i / 1000.0;
-      const MotionValues a = law->at(u), b = motion::closed_form_values(form, u);
+      const MotionValues a = law->at(u), b = motion::law_values(form, *law, u);
       CHECK(a.s == b.s);
       CHECK(a.v == b.v);
       CHECK(a.a == b.a);

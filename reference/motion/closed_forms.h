@@ -43,15 +43,16 @@ inline MotionValues polynomial_values(std::span<const double> c, double u) {
   return {p0, p1, 2.0 * p2, 6.0 * p3};
 }
 
-// The law's closed form, if it is one of these (MotionLaw::closed_form).
-inline MotionValues closed_form_values(const ClosedForm& form, double u) {
+// The law's values at u: its closed form (form = law.closed_form()) inline
+// when it has one, else the virtual at(). The same values either way.
+inline MotionValues law_values(const ClosedForm& form, const MotionLaw& law, double u) {
   switch (form.kind) {
     case ClosedForm::Kind::kCycloidal: return cycloidal_values(u);
     case ClosedForm::Kind::kSimpleHarmonic: return simple_harmonic_values(u);
     case ClosedForm::Kind::kPolynomial: return polynomial_values(form.coefficients, u);
     case ClosedForm::Kind::kNone: break;
   }
-  return {};
+  return law.at(u);
 }
 
 }  // namespace coscad::motion
