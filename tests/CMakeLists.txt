@@ -53,6 +53,10 @@ if(COSCAD_WITH_MPI)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi.cmake)
   set_tests_properties(cli_mpi_montecarlo PROPERTIES LABELS "mpi")
 endif()
+# No tracked file names a path outside the repository.
+add_test(NAME cli_no_outside_paths COMMAND ${CMAKE_COMMAND}
+  -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_no_outside_paths
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_no_outside_paths.cmake)
 add_test(NAME report_browser COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_browser
   -DSOURCE=${PROJECT_SOURCE_DIR}
