@@ -1,4 +1,4 @@
-// Jump onset (issue 5): the lowest cam speed at which the follower loses
+// Jump onset: the lowest cam speed at which the follower loses
 // contact in the reported cycle, by bracketing and bisection on speed_rpm.
 // From the case's speed the bracket grows by 10 % per try (down if that
 // speed already jumps, up otherwise), then bisection narrows it to the

@@ -1,4 +1,4 @@
-// Monte Carlo over lift-error realisations (issue 4): the thesis's numbers
+// Monte Carlo over lift-error realisations: the thesis's numbers
 // are single random draws; the distribution over many seeds is what a
 // production batch will show. Realisation i uses the seed
 // realisation_seed(seed, i), so the result depends only on (case, samples,

@@ -19,7 +19,7 @@
 
 namespace coscad {
 
-// A located event (issue 3): lift-off (the contact expression g0 falls
+// A located event (docs/model.md section 11.2): lift-off (the contact expression g0 falls
 // through zero), re-contact (it rises through zero), or a reversal of the
 // follower velocity (Coulomb friction changes sign). RK45 and CVODE locate
 // them on their dense output; RK4 by linear interpolation of g between its
@@ -66,7 +66,7 @@ class SolverFailure : public std::runtime_error {
 // Throws InputError for an inconsistent case, SolverFailure for a failed run.
 SimulationResult simulate_case(const Case& c);
 
-// RK4's stability on the stiffest mode of the case (issue 6): h w_max for
+// RK4's stability on the stiffest mode of the case: h w_max for
 // the step and the highest undamped modal frequency (translational modes and
 // the torsional one), against RK4's limit on the imaginary axis, 2 sqrt(2).
 // Empty text when the step is safe (or the method is not rk4); otherwise a

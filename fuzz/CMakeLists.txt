@@ -1,5 +1,5 @@
 # fuzz/: libFuzzer targets for the case-file reader and the inspection CSV
-# reader (issue 6, item 2), their seed corpora, and replay tests for the
+# reader, their seed corpora, and replay tests for the
 # inputs that once crashed them (fuzz/regressions/<target>/). See README.md
 # beside this file for the configure command.
 #

@@ -1,4 +1,4 @@
-// The two fuzzed entry points (issue 6, item 2), shared by the libFuzzer
+// The two fuzzed entry points, shared by the libFuzzer
 // programs (fuzz_case_file.cc, fuzz_inspection_file.cc) and by the plain
 // replay program (regression_test.cc), which is built without libFuzzer.
 //

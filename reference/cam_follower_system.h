@@ -1,5 +1,7 @@
 // The seven-degree-of-freedom cam-follower model (thesis 4.3-4.4, with the
-// reconstructed torsional equation and the readings of model-notes.md).
+// reconstructed torsional equation): docs/model.md sections 2 (coordinates),
+// 4 (derived quantities), 7 (equations), 8 (initial state), 11.2 (events),
+// and section 14 for the readings of the thesis behind them.
 //
 // Generalised coordinates (deviations from static equilibrium under preload):
 //   q0 = theta_c  cam angle [rad]
@@ -18,13 +20,16 @@
 //   M2 y5'' = C3 (y4'-y5') + K3 (y4-y5) - C2 (y5'-y6') - K2 (y5-y6)
 //   M1 y6'' = C2 (y5'-y6') + K2 (y5-y6) - C1 y6' - K1 y6
 // with F_spring = C4 (y3'-y4') + K4 (y3-y4) (surge) or K_rs y3 + C_rs y3'
-// (no surge, M_f + M_rs/3), and
+// (no surge, "IRS = 0": a massless spring, the follower mass M_f alone;
+// spring.irs0_lumped_mass_fraction, default 0, adds that share of M_rs;
+// docs/model.md section 7.4 and R10), and
 //   F_v  = max(0, K_h(theta) cos^2(phi) (s + y1 - y2) + F_p)   (4.4, jump)
 //   F_c  = F_v / cos(phi)                                        (4.5)
 //   F_cb = C_cb F_c |sin phi| (2A + B)/B, opposing y3'           (4.15-4.17)
 //   T_c  = F_v ds/dtheta                                         (power balance)
 // s, ds, d2s of the machined lift at theta_c, phi its pressure angle,
-// K_h from its profile curvature (4.8-4.11).
+// K_h from its profile curvature (4.8-4.11). F_v and F_c: docs/model.md
+// section 7.1; F_cb 7.2; the torsional equation 7.5; T_c 7.6.
 #pragma once
 
 #include <memory>
@@ -50,7 +55,7 @@ struct DerivedProperties {
   double total_mass_kg;                    // M_c = cam + M_cs
   double total_inertia_kg_m2;              // I_c = cam + I_cs
   double follower_damping_N_s_per_m;       // C_f (4.13)
-  double follower_mass_kg;                 // M_f, plus M_rs/3 without surge
+  double follower_mass_kg;                 // M_f, plus irs0_lumped_mass_fraction M_rs without surge (0)
   double friction_factor;                  // C_cb (2A + B)/B
   SpringChain chain;
 };
@@ -89,18 +94,18 @@ class CamFollowerSystem {
   void rhs(double t, std::span<const double> x, std::span<double> dxdt) const;
 
   // Static equilibrium with the steady shaft twist theta_c = -C_b w / K_sf
-  // and theta_c' = w (model notes), at t = 0.
+  // and theta_c' = w, at t = 0 (docs/model.md section 8).
   std::vector<double> initial_state() const;
 
   SystemSample sample(double t, std::span<const double> x) const;
 
-  // Event functions (issue 3), for solvers that locate them:
+  // Event functions (docs/model.md section 11.2), for solvers that locate them:
   //   g0 = K_h cos^2(phi) (s + y1 - y2) + F_p, the unclamped vertical contact
   //        force: falling through zero is lift-off, rising is re-contact
   //        (F_v = max(0, g0) switches there);
   //   g1 = y3' |tan phi|: the follower velocity where there is friction to
   //        reverse (Coulomb friction changes sign there; on a perfect dwell
-  //        phi = 0 and g1 = 0, no event).
+  //        phi = 0 and g1 = 0, no event); 0 for |y3'| < 1 nm/s (rest).
   //   g2 = sin(pi m(theta_c)), m rising by one between consecutive
   //        acceleration steps of the lift (parabolic and simple harmonic
   //        dwell transitions, parabolic mid-segment): a zero at each, so the

@@ -1,5 +1,6 @@
 // Cam motion program: consecutive dwell, rise and return segments covering
-// 0-360 degrees of cam angle (thesis section 5.4: D-R-D-R-D, D-R-R-D, R-R-R).
+// 0-360 degrees of cam angle (thesis section 5.4: D-R-D-R-D, D-R-R-D, R-R-R;
+// docs/model.md section 5.3, with the upper dwell and the acceleration steps).
 //
 // A rise of travel h over beta radians starting at level L gives
 // s = L + h f(u), u = (theta - theta_start)/beta, ds/dtheta = h f'(u)/beta,

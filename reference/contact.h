@@ -1,4 +1,5 @@
-// Cam-roller line contact (thesis 4.4.3, 4.4.4).
+// Cam-roller line contact (thesis 4.4.3, 4.4.4): docs/model.md sections 4.2
+// (K_h) and 4.3 (preload), readings R2 and R4.
 #pragma once
 
 #include <cmath>

@@ -1,5 +1,8 @@
-// Performance criteria of the thesis's tables (6.2, 6.3 and later), exactly
-// as defined in model-notes.md, over the samples of the reported cam cycle.
+// Performance criteria of the thesis's tables (6.2, 6.3 and later), as
+// docs/model.md section 12 defines them: extrema and means over the output
+// grid samples of the reported cam cycle, segments by the cam's own angle
+// theta_c (the ideal program's segments; upper dwell: a dwell at the
+// program's highest level).
 //
 // - rms_deviation: RMS over the cycle of y3'' - s''_ideal(theta_c) w^2.
 // - peak_deviation (rise, return): per segment kind, the larger of

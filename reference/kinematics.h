@@ -1,5 +1,6 @@
 // Kinematics and geometry of a disk cam with a translating, offset roller
-// follower (thesis 4.10, A.1-A.7).
+// follower (thesis 4.10, A.1-A.7): docs/model.md sections 4.4 (mass and
+// inertia, A.7 corrected, R11) and 6 (pressure angle, curvature, R3).
 //
 // R0 = R_b + R_r, y0 = sqrt(R0^2 - e^2) (A.2), y = y0 + s the distance of the
 // roller centre from the cam axis along the follower line.

@@ -1,5 +1,4 @@
-// Manufacturing lift error (thesis 4.5, 5.3, A.2; model notes "Manufacturing
-// lift error").
+// Manufacturing lift error (thesis 4.5, 5.3, A.2; docs/model.md section 9).
 //
 // Simulated: at cam angles theta_k = k Delta (Delta divides 360 degrees) the
 // discrete lift is ideal lift + mean size error + waviness (4.23):

@@ -1,4 +1,5 @@
-// Modal analysis of the translational system (section 5.5: "The natural
+// Modal analysis of the translational system (docs/model.md section 13.2;
+// thesis section 5.5: "The natural
 // frequencies ... were also checked through a modal analysis for the
 // translational system"), linearised about the lower dwell where
 // phi = 0 and the contact stiffness is K_h on the base circle.

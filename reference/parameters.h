@@ -1,6 +1,7 @@
 // Parameters of the cam-follower system, SI units in every name. Defaults
 // are the thesis's basic input data and dynamic system parameters
-// (section 5.4); where the thesis is silent the default says so.
+// (section 5.4; docs/model.md section 3); where the thesis is silent the
+// default says so.
 //
 // This struct is immutable input: the model (cam_follower_system.h) derives
 // everything else from it once, so one parameter set can run on many threads.
@@ -18,7 +19,7 @@ struct CamParameters {
   double thickness_m = 0.00635;             // l, also the contact length
   double offset_m = 0.0;                    // e (the thesis uses e = 0)
   // Not given in the thesis; steel, which reproduces its M_c and I_c for the
-  // cycloidal cam within about 1-2 % (model notes).
+  // cycloidal cam within 0.5 and 1.4 % (docs/model.md section 4.4, R12).
   double density_kg_per_m3 = 7850.0;
   // eta = (1 - nu^2)/E for both bodies (4.8; printed (1 - nu)/E), steel.
   double contact_eta_m2_per_N = 4.40e-12;
@@ -51,7 +52,7 @@ struct FollowerParameters {
 };
 
 enum class SpringDampingSplit {
-  stiffness_proportional,  // C_i = C_rs K_i / K_rs (default; model notes)
+  stiffness_proportional,  // C_i = C_rs K_i / K_rs (default; docs/model.md section 4.6)
   uniform,                 // C_i = 4 C_rs, the same series equivalent C_rs
 };
 

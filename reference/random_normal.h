@@ -1,4 +1,5 @@
-// Seeded normal deviates for the lift-error model (thesis 5.3, A.2).
+// Seeded normal deviates for the lift-error model (thesis 5.3, A.2;
+// docs/model.md section 9.2).
 //
 // Two generators, both driven by std::mt19937_64 so a seed fixes every
 // draw and the same build gives the same bits:

@@ -1,4 +1,4 @@
-// Return spring (thesis 4.14, A.3): a three-mass chain between the follower
+// Return spring (thesis 4.14, A.3; docs/model.md sections 4.6 and 7.4): a three-mass chain between the follower
 // and the ground, or, with surge off ("IRS = 0"), a massless spring acting
 // directly on the follower, which carries `irs0_lumped_mass_fraction` of M_rs
 // (0 as in the thesis, parameters.h).

@@ -1,5 +1,6 @@
 // Kinematic analysis: a perfectly rigid system driven at constant speed
-// (thesis 6.2.2, Table 6.5: "tolerance effects alone"). The follower moves
+// (thesis 6.2.2, Table 6.5: "tolerance effects alone"; docs/model.md
+// section 10). The follower moves
 // exactly with the machined lift, a = s''(theta) w^2, and the contact force
 // is what a rigid follower needs:
 //   F_v (1 - C_cb (2A+B)/B |tan phi| sgn v) = F_p + K_rs s + m_e a + F_w,

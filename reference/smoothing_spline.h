@@ -1,5 +1,6 @@
 // Reinsch smoothing spline (thesis 4.24-4.28; C. H. Reinsch, "Smoothing by
-// spline functions", Numerische Mathematik 10, 177-183, 1967).
+// spline functions", Numerische Mathematik 10, 177-183, 1967). Its use for
+// the machined lift and what SM means: docs/model.md section 9.3.
 //
 // Problem. Given abscissae x_0 < x_1 < ... < x_n, ordinates y_i, standard
 // deviations dy_i > 0 and a bound SM >= 0, find the function S minimising

@@ -1,5 +1,5 @@
 // Theoretical maxima of a cam program (Table 6.1) and the closed-form
-// natural frequencies of section 5.5.
+// natural frequencies of section 5.5 (docs/model.md section 13).
 #pragma once
 
 #include "reference/cam_follower_system.h"
@@ -13,7 +13,7 @@ namespace coscad {
 //   acceleration max |d2s| w^2         [m/s^2]
 //   pressure     max |phi|             [deg]
 //   cam torque   max |(F_p + K_rs s) ds|  [N m]: the spring force alone,
-//                which reproduces the table's column (model notes)
+//                which reproduces the table's column (docs/model.md R13)
 struct TheoreticalMaxima {
   double velocity_m_per_s;
   double acceleration_m_per_s2;

@@ -1,4 +1,4 @@
-# Determinism (issue 6): the same case and seed give byte-identical JSON and
+# Determinism: the same case and seed give byte-identical JSON and
 # CSV across runs, for every solver, and Monte Carlo gives byte-identical
 # JSON at 1, 2 and 4 threads.
 include("${CMAKE_CURRENT_LIST_DIR}/expect_same_files.cmake")

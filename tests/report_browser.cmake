@@ -1,4 +1,4 @@
-# The report in a browser (issue 5): coscad validate writes the report with
+# The report in a browser: coscad validate writes the report with
 # its figures; headless Chromium loads it, every figure must have loaded
 # and no link be broken (tests/report_browser_test.sh), and a screenshot is
 # saved beside the report.

@@ -1,6 +1,6 @@
 // The 7-DOF model: static equilibrium, state sizes, and physics on cases
-// that are not in the thesis's tables (issue 2: "other parameter values and
-// programs behave as the physics says").
+// that are not in the thesis's tables: other parameter values and programs
+// must behave as the physics says.
 #include <catch2/catch.hpp>
 
 #include <cmath>

@@ -17,7 +17,7 @@ const ContactSpec kThesisContact{0.009525, 0.00635, 4.40e-12, 1.0};
 }
 
 TEST_CASE("contact stiffness on the base circle is about 1.18e8 N/m", "[contact]") {
-  // Model notes: "about 1.18e8 N/m", i.e. quoted to 3 figures.
+  // docs/model.md section 4.2: 1.18e8 N/m worked by hand, quoted to 3 figures.
   constexpr double kQuotedRtol = 0.005;
   CHECK(contact_stiffness(kThesisContact, 0.0381) == Approx(1.18e8).epsilon(kQuotedRtol));
 }
@@ -60,11 +60,12 @@ TEST_CASE("compliance from the pitch radius is 1/K_h of the profile radius to ro
 TEST_CASE("preload (4.7) and section 5.5's equivalent follower stiffness", "[contact]") {
   const CamFollowerSystem sys(thesis_basic_parameters());
   const DerivedProperties& d = sys.derived();
-  // Model notes: F_p "about 266.6 N"; 4 figures.
+  // docs/model.md section 4.3: F_p = 266.6 N worked by hand; 4 figures.
   constexpr double kQuotedFourFigures = 5e-4;
   CHECK(d.preload_N == Approx(266.6).epsilon(kQuotedFourFigures));
   // Section 5.5: K_e = 0.706e8 N/m, omega_nf = 14410 rad/s (printed to 3
-  // and 4 figures; 0.5 % is issue 3's bound on the closed forms).
+  // and 4 figures; 0.5 % allows for the thesis's unstated rounding of K_h
+  // and K_e, as data/validation/section_5_5.toml).
   constexpr double kSection55Rtol = 0.005;
   const double kf = 1.751e8, kh = d.contact_stiffness_base_N_per_m;
   CHECK(2.10e4 + kf * kh / (kf + kh) == Approx(0.706e8).epsilon(kSection55Rtol));

@@ -67,7 +67,7 @@ TEST_CASE("CVODE locates the lift-off of a mass on a vibrating platform within 1
   // The same analytic case as tests/test_rk45.cc (validation/liftoff_platform.h):
   // N = m (g - W^2 z) with z = A sin(W t) falls through zero at
   // t* = asin(g / (A W^2)) / W.
-  constexpr double kEventTimeTol = 1e-9;  // issue 3: within 1e-9 s
+  constexpr double kEventTimeTol = 1e-9;  // 1e-4 of the thesis's RK4 step (1.1e-5 s)
   const double t_sep = liftoff::separation_time_s();
   bool contact = true;
   const auto force = make_event_functions(1, [&](double, std::span<const double> x, std::span<double> g) {

@@ -101,7 +101,7 @@ TEST_CASE("cam mass and inertia: a plain disk and the thesis's cycloidal cam", "
 
   // Section 5.4: 0.42365 kg and 0.000664 kg m^2 for the cycloidal cam; the
   // density is not given, steel (7850 kg/m^3) reproduces them to 1-2 %
-  // (model notes).
+  // (docs/model.md section 4.4).
   constexpr double kThesisCamRtol = 0.02;
   const CamProgram cyc(default_program());
   const CamMassProperties c = cam_mass_properties(cam, cyc);
@@ -110,7 +110,7 @@ TEST_CASE("cam mass and inertia: a plain disk and the thesis's cycloidal cam", "
 
   // Exact area of the profile polygon (shoelace over A.3-A.5 points): the
   // polar formula (A.6) integrates over the pitch angle, not the profile's
-  // polar angle, and differs by about 1.5 % (model notes); 3 % bounds it.
+  // polar angle, and differs by about 1.5 % (docs/model.md section 4.4); 3 % bounds it.
   constexpr double kPolarVsExactRtol = 0.03;
   const CamGeometry g = make_cam_geometry(cam);
   double area = 0.0;

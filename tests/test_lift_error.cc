@@ -203,7 +203,7 @@ TEST_CASE("Table 6.18's trends: RMS deviation falls as SM rises and size toleran
   CHECK(sm20 > sm50);
   CHECK(sm50 > sm100);
   // Tenfold size tolerance at SM = 35: the median RMS changes by under 10 %
-  // (issue 4; the thesis: 75.42 to 76.12). Same seeds, so the waviness is
+  // (the thesis, Table 6.18: 75.42 to 76.12). Same seeds, so the waviness is
   // the same in both.
   const double tol1 = median_rms({"lift_error.size_tolerance_m=0.127e-4"});
   const double tol10 = median_rms({"lift_error.size_tolerance_m=0.127e-3"});

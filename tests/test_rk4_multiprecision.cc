@@ -1,4 +1,4 @@
-// High-precision reference for the model's RK4 (issue 3, item 6): the same
+// High-precision reference for the model's RK4: the same
 // Rk4Integrator::integrate code, instantiated for double and for
 // boost::multiprecision::cpp_bin_float_50, on the return-spring chain of
 // thesis A.3 with the follower held fixed.
@@ -193,7 +193,7 @@ double as_double(const Mp& x) { return static_cast<double>(x); }
 }  // namespace
 
 TEST_CASE("Closed form of the held spring chain: 50-digit modes are 2 4 6 sqrt(K0/M0)", "[rk4][multiprecision]") {
-  constexpr double kFrequencyRtol = 1e-40;  // issue 3: exact to 1e-40 (50-digit arithmetic, ~1e-49 expected)
+  constexpr double kFrequencyRtol = 1e-40;  // exact to 1e-40 (50-digit arithmetic, ~1e-49 expected)
   constexpr double kModeRtol = 1e-40;       // same precision budget for the shapes
   const ChainMatrices c = make_chain();
   const ClosedForm exact(c, q0_mp());
@@ -241,7 +241,8 @@ TEST_CASE("Closed form of the held spring chain: 50-digit modes are 2 4 6 sqrt(K
 
 TEST_CASE("RK4 in double and in 50 digits: same code and rounding below 1e-12 and order 4 against the closed form",
           "[rk4][multiprecision]") {
-  // a, b: issue 3's bound on double vs. 50-digit, relative to the amplitude.
+  // a, b: double against 50 digits, relative to the amplitude: 1e-12 leaves
+  // a hundredfold margin over the expected rounding.
   // Expected rounding is ~1e-14 (n steps x eps), truncation 1e-9 .. 1e-5.
   constexpr double kAgreementRtol = 1e-12;
   constexpr double kOrderAtol = 0.1;  // house style: theoretical order within 0.1

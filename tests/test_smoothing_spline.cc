@@ -248,7 +248,7 @@ void check_same_curve(const Samples& got, const Samples& expected, double rtol) 
 
 TEST_CASE("SM = 0 reproduces the data and equals a dense natural cubic spline",
           "[smoothing_spline]") {
-  constexpr double kInterpolationRtol = 1e-12;  // issue acceptance criterion; rounding is ~1e-15
+  constexpr double kInterpolationRtol = 1e-12;  // rounding is ~1e-15: a thousandfold margin
   for (const Data& d : {noisy_unequal_data(), thesis_like_data()}) {
     INFO(d.x.size() << " points");
     const SmoothingSpline spline = SmoothingSpline::fit(d.x, d.y, d.dy, 0.0);
@@ -265,7 +265,7 @@ TEST_CASE("SM = 0 reproduces the data and equals a dense natural cubic spline",
 }
 
 TEST_CASE("an active constraint is met: the chi-square equals SM", "[smoothing_spline]") {
-  constexpr double kConstraintRtol = 1e-8;  // issue acceptance criterion
+  constexpr double kConstraintRtol = 1e-8;  // the iteration stops at rounding, 1e-10 or better in the header's trials
   SECTION("unequal spacing, several SM") {
     const Data d = noisy_unequal_data();
     const double line_chi_square = chi_square(weighted_line(d), d);
@@ -317,10 +317,11 @@ TEST_CASE("SM at or above the line's chi-square gives the weighted least-squares
 
 TEST_CASE("results equal a dense penalised least-squares solution at the same p",
           "[smoothing_spline]") {
-  // Issue acceptance criterion. The dense normal equations have condition
-  // number 3e3 or less here; the two routes were measured to agree to 2e-12.
+  // The dense normal equations have condition number 3e3 or less here; the
+  // two routes were measured to agree to 2e-12, so 1e-10 leaves a fiftyfold
+  // margin.
   constexpr double kDenseRtol = 1e-10;
-  constexpr double kConstraintRtol = 1e-8;  // issue acceptance criterion
+  constexpr double kConstraintRtol = 1e-8;  // the iteration stops at rounding, 1e-10 or better in the header's trials
   struct Case {
     const char* name;
     Data data;
@@ -340,7 +341,7 @@ TEST_CASE("results equal a dense penalised least-squares solution at the same p"
 
 TEST_CASE("straight lines are reproduced for any SM and natural cubic splines at SM = 0",
           "[smoothing_spline]") {
-  constexpr double kExactRtol = 1e-12;  // issue acceptance criterion; measured 1e-14 at worst
+  constexpr double kExactRtol = 1e-12;  // measured 1e-14 at worst: a hundredfold margin
   const Data shape = noisy_unequal_data();
   const Vector points = sample_points(shape.x);
 
@@ -517,7 +518,7 @@ TEST_CASE("bad input throws InputError naming the input and the value received",
 }
 
 TEST_CASE("thesis-like lift error: 181 points with tight dwells at SM = 35", "[smoothing_spline]") {
-  constexpr double kConstraintRtol = 1e-8;  // issue acceptance criterion
+  constexpr double kConstraintRtol = 1e-8;  // the iteration stops at rounding, 1e-10 or better in the header's trials
   const Data d = thesis_like_data();
   REQUIRE(kThesisSm < chi_square(weighted_line(d), d));  // the constraint is active
   const SmoothingSpline spline = SmoothingSpline::fit(d.x, d.y, d.dy, kThesisSm);

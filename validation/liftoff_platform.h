@@ -1,4 +1,4 @@
-// The analytic lift-off case of the solver checks (issue 3), one definition
+// The analytic lift-off case of the solver checks, one definition
 // for the liftoff study (validation/liftoff_study.cc) and the CVODE test: a
 // mass resting on a platform that moves as z = A sin(W t), A W^2 = 4 g,
 // feels N = m (g - W^2 z) and separates when N falls through zero, at

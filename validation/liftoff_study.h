@@ -1,4 +1,4 @@
-// The analytic lift-off case (issue 3): a mass resting on a platform that
+// The analytic lift-off case: a mass resting on a platform that
 // moves as z = A sin(W t) feels N = m (g - W^2 z); it separates at
 // t* = asin(g / (A W^2)) / W. RK45 and CVODE locate the separation as an
 // event on N; the result gives both errors against t*.

@@ -1,4 +1,4 @@
-// Double precision against Boost.Multiprecision (cpp_bin_float_50), issue 3:
+// Double precision against Boost.Multiprecision (cpp_bin_float_50):
 //   contact  K_h of (4.8)-(4.11) in double (reference/contact.cc, one
 //            logarithm) against the printed two-logarithm form evaluated in
 //            50 digits, over base-circle, convex, capped, infinite and concave

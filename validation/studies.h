@@ -1,4 +1,4 @@
-// Numerical studies behind the "solvers" and "analytic" suites (issue 3),
+// Numerical studies behind the "solvers" and "analytic" suites,
 // each a function of a case returning JSON, so a check spec names its
 // quantities like any other result (data/validation/*.toml) and
 // `coscad study NAME` prints them.

@@ -1,6 +1,7 @@
 // Normalised cam motion laws on the unit interval (thesis chapter 6,
 // Table 6.1a; closed forms as in Chen, "Mechanics and Design of Cam
-// Mechanisms", and Rothbart, "Cam Design Handbook").
+// Mechanisms", and Rothbart, "Cam Design Handbook"; docs/model.md section 5,
+// with the modified sine and trapezoidal constants).
 //
 // A law maps the fraction of the segment u in [0, 1] to the fraction of the
 // lift s(u), with s(0) = 0 and s(1) = 1, and gives the first three
