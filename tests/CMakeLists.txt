@@ -57,6 +57,10 @@ endif()
 add_test(NAME cli_no_outside_paths COMMAND ${CMAKE_COMMAND}
   -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_no_outside_paths
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_no_outside_paths.cmake)
+# docs/model.md names functions and sections that exist.
+add_test(NAME cli_model_references COMMAND ${CMAKE_COMMAND}
+  -DSOURCE=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_model_references.cmake)
 add_test(NAME report_browser COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_browser
   -DSOURCE=${PROJECT_SOURCE_DIR}
