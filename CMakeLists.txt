@@ -55,6 +55,7 @@ add_library(coscad_reference
   reference/modal_analysis.cc
   reference/random_normal.cc
   reference/smoothing_spline.cc
+  reference/lift_table.cc
   reference/lift_error.cc
   reference/rigid_kinematics.cc
 )
@@ -77,6 +78,7 @@ add_library(coscad_engine
   engine/output_file.cc
   engine/trace_csv.cc
   engine/inspection_file.cc
+  engine/lift_table_file.cc
   engine/montecarlo.cc
   engine/jump_speed.cc
   engine/distributed.cc

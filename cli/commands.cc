@@ -48,12 +48,28 @@ void print_summary(const nlohmann::json& j, const std::string& prefix = "") {
   }
 }
 
+// One line per lift table (what its fit used, how far it departs) on
+// stdout, the program's continuity warnings on stderr.
+void print_program_reports(const std::vector<TableFitSummary>& fits, const std::vector<std::string>& warnings,
+                           bool to_stdout) {
+  for (const std::string& w : warnings) fmt::print(stderr, "coscad: warning: {}\n", w);
+  if (!to_stdout) return;
+  for (const TableFitSummary& f : fits) {
+    fmt::print("lift table {}: {} points, rounding {:.3g} m ({}), dy = {:.3g} m, SM = {:.6g} ({}); "
+               "fit departs from the table by max {:.3g} m, RMS {:.3g} m\n",
+               f.source, f.points, f.rounding_m, f.rounding_stated ? "stated" : "from its decimals", f.dy_m,
+               f.smoothing, f.smoothing_default ? "default, the number of points" : "given", f.max_deviation_m,
+               f.rms_deviation_m);
+  }
+}
+
 }  // namespace
 
 int run_theory(const CommonOptions& o) {
   const TheoryResult r = theory_case(load_case(o));
   const nlohmann::json j = theory_to_json(r);
   if (!o.json.empty()) write_output(o.json, j.dump(2) + "\n");
+  print_program_reports(r.table_fits, r.program_warnings, o.json != "-");
   if (o.json != "-") print_summary(j);
   return 0;
 }
@@ -84,6 +100,7 @@ int run_simulate(const CommonOptions& o) {
   const std::string csv_text = o.csv.empty() ? "" : trace_csv(r);
   if (!o.csv.empty()) write_output(o.csv, csv_text);
   if (!o.json.empty()) write_output(o.json, json_text);
+  print_program_reports(r.table_fits, r.program_warnings, o.json != "-");
   if (o.json != "-") print_summary(nlohmann::json{{"criteria", j["criteria"]}});
   return 0;
 }
@@ -173,12 +190,11 @@ int run_sweep_command(const SweepCliOptions& o) {
 }
 
 int run_keys() {
-  fmt::print("| key | expected | thesis symbol |\n|---|---|---|\n");
-  for (const CaseKeyInfo& k : case_key_info()) {
-    fmt::print("| `{}` | {} | {} |\n", k.key, k.description, k.symbol);
-  }
-  for (const CaseKeyInfo& k : segment_key_info()) {
-    fmt::print("| `{}` | {} | {} |\n", k.key, k.description, k.symbol);
+  fmt::print("| key | expected | default | thesis symbol |\n|---|---|---|---|\n");
+  for (const std::vector<CaseKeyInfo>& keys : {case_key_info(), segment_key_info()}) {
+    for (const CaseKeyInfo& k : keys) {
+      fmt::print("| `{}` | {} | {} | {} |\n", k.key, k.description, k.default_value, k.symbol);
+    }
   }
   return 0;
 }

@@ -39,6 +39,7 @@ CaseValue to_value(const toml::node& node, const std::string& at, const std::str
 
 void apply_segments(Case& c, const toml::array& array, const std::string& source) {
   c.model.program.segments.clear();
+  c.model.program.segments_given = true;
   std::size_t index = 0;
   for (const toml::node& element : array) {
     const std::string at = where(source, element);
@@ -141,12 +142,21 @@ void load_case_file(Case& c, const std::string& path) {
   if (!in) throw_input_error("case file '" + path + "'", "a readable TOML file", "no such readable file");
   std::ostringstream text;
   text << in.rdbuf();
-  const std::string file_before = c.lift_error.file;
+  const Case before = c;
   load_case_text(c, text.str(), path);
-  // An inspection file named in a case file is found beside that file.
-  if (c.lift_error.file != file_before && !c.lift_error.file.empty() &&
-      std::filesystem::path(c.lift_error.file).is_relative()) {
-    c.lift_error.file = (std::filesystem::path(path).parent_path() / c.lift_error.file).lexically_normal().string();
+  // A file named in a case file (inspection, lift or work-load table) is
+  // found beside that file.
+  const auto beside = [&](std::string& file, const std::string& file_before) {
+    if (file != file_before && !file.empty() && std::filesystem::path(file).is_relative()) {
+      file = (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
+    }
+  };
+  beside(c.lift_error.file, before.lift_error.file);
+  beside(c.model.program.table_file, before.model.program.table_file);
+  beside(c.model.follower.work_load_file, before.model.follower.work_load_file);
+  for (std::size_t i = 0; i < c.model.program.segments.size(); ++i) {
+    const auto& old = before.model.program.segments;
+    beside(c.model.program.segments[i].table_file, i < old.size() ? old[i].table_file : std::string());
   }
 }
 

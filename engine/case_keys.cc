@@ -124,11 +124,26 @@ KeyDef number(std::string key, std::string unit, Range range, std::string symbol
 constexpr Range positive(double hi) { return {0.0, hi, true, false}; }
 constexpr Range non_negative(double hi) { return {0.0, hi, false, false}; }
 
-std::vector<std::string> motion_choices(bool allow_empty) {
+// The laws, and for a program or a segment "table" (a lift table); the
+// reference motion of the lift error is "program" or a law.
+std::vector<std::string> motion_choices(bool reference) {
   std::vector<std::string> v;
-  if (allow_empty) v.push_back("program");
+  if (reference) v.push_back("program");
   for (std::string_view n : motion_law_names()) v.emplace_back(n);
+  if (!reference) v.push_back("table");
   return v;
+}
+
+// An optional number: set, or unset with what the default is in words.
+KeyDef optional_number(std::string key, std::string unit, Range range, std::string symbol,
+                       std::function<std::optional<double>&(Case&)> ref, std::string unset) {
+  KeyDef d{std::move(key), Type::number, std::move(unit), range, {}, std::move(symbol), {}, {}};
+  d.set = [ref](Case& c, const CaseValue& v) { ref(c) = std::get<double>(v); };
+  d.get = [ref, unset](const Case& c) -> CaseValue {
+    const std::optional<double>& o = ref(const_cast<Case&>(c));
+    return o ? CaseValue(*o) : CaseValue(unset);
+  };
+  return d;
 }
 
 const std::vector<KeyDef>& registry() {
@@ -160,6 +175,25 @@ const std::vector<KeyDef>& registry() {
       d.get = [](const Case& c) -> CaseValue { return c.model.program.polynomial_coefficients; };
       k.push_back(d);
     }
+    {
+      KeyDef d{"program.table_file", Type::text,
+               "path of a lift table CSV, columns cam_angle_deg and lift_m or lift_mm, for program.motion = table; relative to the case file",
+               {}, {}, "", {}, {}};
+      d.set = [](Case& c, const CaseValue& v) {
+        c.model.program.table_file = std::get<std::string>(v);
+        c.model.program.table.reset();
+      };
+      d.get = [](const Case& c) -> CaseValue { return c.model.program.table_file; };
+      k.push_back(d);
+    }
+    k.push_back(optional_number("program.table_smoothing", "(dimensionless chi-square bound of the table fit)",
+                                {0.0, 1e9, false, false}, "SM",
+                                [](Case& c) -> std::optional<double>& { return c.model.program.table_smoothing; },
+                                "the number of table rows"));
+    k.push_back(optional_number("program.table_rounding_m", "m (the rounding of the tabulated lifts)",
+                                {0.0, 0.01, true, false}, "",
+                                [](Case& c) -> std::optional<double>& { return c.model.program.table_rounding_m; },
+                                "read off the decimals of the table"));
     k.push_back(number("cam.base_circle_diameter_m", "m", positive(10.0), "2 R_b",
                        [](Case& c) -> double& { return c.model.cam.base_circle_diameter_m; }));
     k.push_back(number("cam.roller_diameter_m", "m", positive(10.0), "2 R_r",
@@ -202,8 +236,20 @@ const std::vector<KeyDef>& registry() {
                        [](Case& c) -> double& { return c.model.follower.guide_b_m; }));
     k.push_back(number("follower.friction_coefficient", "(dimensionless)", non_negative(2.0), "C_cb",
                        [](Case& c) -> double& { return c.model.follower.friction_coefficient; }));
-    k.push_back(number("follower.work_load_N", "N", {-1e6, 1e6, false, false}, "F_w",
+    k.push_back(number("follower.work_load_N", "N (positive opposes the lift)", {-1e6, 1e6, false, false}, "F_w",
                        [](Case& c) -> double& { return c.model.follower.work_load_N; }));
+    {
+      KeyDef d{"follower.work_load_file", Type::text,
+               "path of a work-load CSV, columns cam_angle_deg and work_load_N, added to F_w; relative to the case file",
+               {}, {}, "F_w(theta)", {}, {}};
+      d.set = [](Case& c, const CaseValue& v) {
+        c.model.follower.work_load_file = std::get<std::string>(v);
+        c.model.follower.work_load_table_deg.clear();
+        c.model.follower.work_load_table_N.clear();
+      };
+      d.get = [](const Case& c) -> CaseValue { return c.model.follower.work_load_file; };
+      k.push_back(d);
+    }
     k.push_back(number("spring.stiffness_N_per_m", "N/m", positive(1e10), "K_rs",
                        [](Case& c) -> double& { return c.model.spring.stiffness_N_per_m; }));
     k.push_back(number("spring.mass_kg", "kg", positive(1e3), "M_rs",
@@ -369,14 +415,21 @@ struct SegmentField {
   std::string unit;
   Range range;
   std::vector<std::string> choices;
+  std::string default_value;
 };
 
 const std::vector<SegmentField>& segment_fields() {
   static const std::vector<SegmentField> f = {
-      {"kind", Type::text, "", {}, {"dwell", "rise", "return"}},
-      {"end_deg", Type::number, "deg", {0.0, 360.0, true, false}, {}},
-      {"motion", Type::text, "", {}, motion_choices(false)},
-      {"lift_m", Type::number, "m", positive(1.0), {}},
+      {"kind", Type::text, "", {}, {"dwell", "rise", "return"}, "none (required)"},
+      {"end_deg", Type::number, "deg", {0.0, 360.0, true, false}, {}, "none (required)"},
+      {"motion", Type::text, "", {}, motion_choices(false), "program.motion"},
+      {"lift_m", Type::number, "m", positive(1.0), {}, "program.lift_m"},
+      {"polynomial_coefficients", Type::number_list, "(c0, c1, ... of this segment's user_polynomial)", {}, {},
+       "program.polynomial_coefficients"},
+      {"table_file", Type::text, "path of this segment's lift table CSV, motion = table; relative to the case file", {}, {},
+       "none"},
+      {"table_smoothing", Type::number, "(dimensionless)", {0.0, 1e9, false, false}, {}, "program.table_smoothing"},
+      {"work_load_N", Type::number, "N (positive opposes the lift)", {-1e6, 1e6, false, false}, {}, "follower.work_load_N"},
   };
   return f;
 }
@@ -402,11 +455,19 @@ CaseValue parse_raw(Type type, const std::string& raw) {
       return raw;
     case Type::text: return raw;
     case Type::number_list: {
+      // 0,0,10 or the TOML array [0, 0, 10] (spaces allowed around numbers).
+      std::string text = raw;
+      const auto b = text.find_first_not_of(" \t");
+      const auto e = text.find_last_not_of(" \t");
+      if (b != std::string::npos && text[b] == '[' && text[e] == ']') text = text.substr(b + 1, e - b - 1);
       std::vector<double> values;
       std::size_t start = 0;
-      while (start <= raw.size()) {
-        const std::size_t comma = std::min(raw.find(',', start), raw.size());
-        auto x = parse_number(std::string_view(raw).substr(start, comma - start));
+      while (start <= text.size()) {
+        const std::size_t comma = std::min(text.find(',', start), text.size());
+        std::string_view item = std::string_view(text).substr(start, comma - start);
+        while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
+        while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
+        auto x = parse_number(item);
         if (!x) return raw;
         values.push_back(*x);
         start = comma + 1;
@@ -428,18 +489,33 @@ bool is_case_table(const std::string& prefix) {
   return prefix == "program";  // program.segment tables
 }
 
+// A default as a case file spells it: numbers in full precision, text
+// quoted, an empty text or list as what it means.
+std::string default_text(const KeyDef& d) {
+  const CaseValue v = d.get(Case{});
+  if (const auto* s = std::get_if<std::string>(&v); s && s->empty()) return "none";
+  if (const auto* s = std::get_if<std::string>(&v); s && d.type != Type::text) return *s;  // an unset optional number
+  if (const auto* l = std::get_if<std::vector<double>>(&v); l && l->empty()) return "none";
+  return show(v);
+}
+
 std::vector<CaseKeyInfo> case_key_info() {
   std::vector<CaseKeyInfo> v;
   for (const KeyDef& d : registry()) {
-    v.push_back({d.key, describe(d.type, d.unit, d.range, d.choices), d.symbol});
+    v.push_back({d.key, describe(d.type, d.unit, d.range, d.choices), d.symbol, default_text(d)});
   }
   return v;
+}
+
+bool is_integer_key(const std::string& key) {
+  const KeyDef* d = find_key(key);
+  return d && d->type == Type::integer;
 }
 
 std::vector<CaseKeyInfo> segment_key_info() {
   std::vector<CaseKeyInfo> v;
   for (const SegmentField& f : segment_fields()) {
-    v.push_back({"program.segment." + f.name, describe(f.type, f.unit, f.range, f.choices), ""});
+    v.push_back({"program.segment." + f.name, describe(f.type, f.unit, f.range, f.choices), "", f.default_value});
   }
   return v;
 }
@@ -463,9 +539,14 @@ void apply_segment_value(Case& c, std::size_t index, const std::string& field,
   for (const SegmentField& s : segment_fields()) {
     if (s.name == field) f = &s;
   }
-  if (!f) throw_input_error(where, "a segment field: kind, end_deg, motion, lift_m", "an unknown field");
+  if (!f) {
+    std::string names;
+    for (const SegmentField& s : segment_fields()) names += (names.empty() ? "" : ", ") + s.name;
+    throw_input_error(where, "a segment field: " + names, "an unknown field");
+  }
   const CaseValue v = checked(where, f->type, f->unit, f->range, f->choices, value);
   if (index == segments.size()) segments.emplace_back();
+  c.model.program.segments_given = true;
   SegmentSpec& s = segments[index];
   if (field == "kind") {
     const std::string& k = std::get<std::string>(v);
@@ -474,6 +555,15 @@ void apply_segment_value(Case& c, std::size_t index, const std::string& field,
     s.end_deg = std::get<double>(v);
   } else if (field == "motion") {
     s.motion = std::get<std::string>(v);
+  } else if (field == "polynomial_coefficients") {
+    s.polynomial_coefficients = std::get<std::vector<double>>(v);
+  } else if (field == "table_file") {
+    s.table_file = std::get<std::string>(v);
+    s.table.reset();
+  } else if (field == "table_smoothing") {
+    s.table_smoothing = std::get<double>(v);
+  } else if (field == "work_load_N") {
+    s.work_load_N = std::get<double>(v);
   } else {
     s.lift_m = std::get<double>(v);
   }

@@ -20,6 +20,7 @@ struct CaseKeyInfo {
   std::string key;          // dotted name, e.g. "follower.mass_kg"
   std::string description;  // expected type, range and unit
   std::string symbol;       // thesis symbol, for the README table
+  std::string default_value;  // as a case file would spell it; how it is derived when it depends
 };
 
 // Every scalar key, in document order (segment keys are listed by
@@ -47,6 +48,10 @@ bool is_case_table(const std::string& prefix);
 
 // Checks that need several keys (grid of the reported cycle); throws InputError.
 void validate_case(const Case& c);
+
+// True for the keys whose values are integers (cycles, seeds, columns): the
+// JSON echo writes them as integers.
+bool is_integer_key(const std::string& key);
 
 // Resolved scalar values in document order, for the JSON echo of a case.
 std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& c);

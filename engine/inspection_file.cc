@@ -28,16 +28,24 @@ std::optional<double> number(const std::string& field) {
   return x;
 }
 
+std::string trimmed(const std::string& field) {
+  const auto b = field.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return "";
+  const auto e = field.find_last_not_of(" \t\r");
+  return field.substr(b, e - b + 1);
+}
+
 }  // namespace
 
-InspectionTable parse_inspection_text(const std::string& text, const std::string& source) {
-  InspectionTable t;
+CsvNumbers parse_numeric_csv(const std::string& text, const std::string& source,
+                             const std::function<std::string(std::size_t)>& field_what,
+                             const std::string& fields_expected) {
+  CsvNumbers t;
   std::istringstream in(text);
   std::string line;
   int number_of_line = 0;
   bool header_allowed = true;
   std::size_t columns = 0;
-  std::vector<double> degrees;
   while (std::getline(in, line)) {
     ++number_of_line;
     const std::string at = source + ":" + std::to_string(number_of_line);
@@ -48,30 +56,56 @@ InspectionTable parse_inspection_text(const std::string& text, const std::string
     while (std::getline(ss, f, ',')) fields.push_back(f);
     if (header_allowed && !number(fields.empty() ? "" : fields[0])) {
       header_allowed = false;  // one header line of names
+      for (const std::string& name : fields) t.header.push_back(trimmed(name));
+      t.header_line = number_of_line;
       continue;
     }
     header_allowed = false;
-    if (fields.size() < 2) {
-      throw_input_error(at, "cam angle (deg) and at least one lift error (m), comma-separated",
-                        std::to_string(fields.size()) + " field");
-    }
+    if (fields.size() < 2) throw_input_error(at, fields_expected, std::to_string(fields.size()) + " field");
     if (columns == 0) columns = fields.size();
     if (fields.size() != columns) {
       throw_input_error(at, std::to_string(columns) + " fields like the first data line",
                         std::to_string(fields.size()));
     }
-    std::vector<double> values;
+    CsvLine row;
+    row.line = number_of_line;
     for (std::size_t i = 0; i < fields.size(); ++i) {
       const auto x = number(fields[i]);
-      const std::string what = i == 0 ? "a cam angle in deg" : "a lift error in m";
+      const std::string what = field_what(i);
       if (!x) throw_input_error(at + ": field " + std::to_string(i + 1), what + " (a number)", "'" + fields[i] + "'");
       if (!std::isfinite(*x)) throw_input_error(at + ": field " + std::to_string(i + 1), what + " (finite)", format_number(*x));
-      if (i > 0 && std::abs(*x) > kMaxErrorM) {
+      row.values.push_back(*x);
+      row.fields.push_back(trimmed(fields[i]));
+    }
+    t.lines.push_back(std::move(row));
+  }
+  return t;
+}
+
+std::string read_text_file(const std::string& path, const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw_input_error(what + " '" + path + "'", "a readable CSV file", "no such readable file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+InspectionTable parse_inspection_text(const std::string& text, const std::string& source) {
+  InspectionTable t;
+  const CsvNumbers csv = parse_numeric_csv(
+      text, source, [](std::size_t i) { return i == 0 ? "a cam angle in deg" : "a lift error in m"; },
+      "cam angle (deg) and at least one lift error (m), comma-separated");
+  std::vector<double> degrees;
+  for (const CsvLine& row : csv.lines) {
+    const std::string at = source + ":" + std::to_string(row.line);
+    const std::vector<double>& values = row.values;
+    const std::size_t columns = values.size();
+    for (std::size_t i = 1; i < columns; ++i) {
+      if (std::abs(values[i]) > kMaxErrorM) {
         throw_input_error(at + ": field " + std::to_string(i + 1),
                           "a lift error in m with |e| <= " + format_number(kMaxErrorM) + " m (millimetres given?)",
-                          format_number(*x));
+                          format_number(values[i]));
       }
-      values.push_back(*x);
     }
     const double angle = values[0];
     if (degrees.empty() && angle != 0.0) {
@@ -104,11 +138,7 @@ InspectionTable parse_inspection_text(const std::string& text, const std::string
 }
 
 InspectionTable read_inspection_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error("lift_error.file '" + path + "'", "a readable CSV file", "no such readable file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return parse_inspection_text(s.str(), path);
+  return parse_inspection_text(read_text_file(path, "lift_error.file"), path);
 }
 
 }  // namespace coscad

@@ -33,13 +33,18 @@ nlohmann::json case_to_json(const Case& c) {
       std::string p = key;
       for (char& ch : p) if (ch == '.') ch = '/';
       return p;
-    }())] = value_to_json(value);
+    }())] = is_integer_key(key) ? nlohmann::json(static_cast<std::int64_t>(std::get<double>(value)))
+                                : value_to_json(value);
   }
   nlohmann::json segments = nlohmann::json::array();
   for (const SegmentSpec& s : c.model.program.segments) {
     nlohmann::json seg{{"kind", segment_kind_name(s.kind)}, {"end_deg", s.end_deg}};
     if (!s.motion.empty()) seg["motion"] = s.motion;
     if (s.lift_m != 0.0) seg["lift_m"] = s.lift_m;
+    if (!s.polynomial_coefficients.empty()) seg["polynomial_coefficients"] = s.polynomial_coefficients;
+    if (!s.table_file.empty()) seg["table_file"] = s.table_file;
+    if (s.table_smoothing) seg["table_smoothing"] = *s.table_smoothing;
+    if (s.work_load_N) seg["work_load_N"] = *s.work_load_N;
     segments.push_back(seg);
   }
   j["program"]["segment"] = segments;
@@ -73,6 +78,32 @@ nlohmann::json criteria_to_json(const Criteria& c) {
   return j;
 }
 
+// What each lift table's fit used and how far it departs from the table.
+nlohmann::json table_fits_to_json(const std::vector<TableFitSummary>& fits) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const TableFitSummary& f : fits) {
+    a.push_back({{"file", f.source},
+                 {"periodic", f.periodic},
+                 {"start_deg", f.start_deg},
+                 {"end_deg", f.end_deg},
+                 {"points", f.points},
+                 {"rounding_m", f.rounding_m},
+                 {"rounding_source", f.rounding_stated ? "program.table_rounding_m" : "decimals of the table"},
+                 {"dy_m", f.dy_m},
+                 {"smoothing", f.smoothing},
+                 {"smoothing_source", f.smoothing_default ? "default: the number of points" : "given"},
+                 {"max_deviation_m", f.max_deviation_m},
+                 {"rms_deviation_m", f.rms_deviation_m}});
+  }
+  return a;
+}
+
+void add_program_reports(nlohmann::json& j, const std::vector<TableFitSummary>& fits,
+                         const std::vector<std::string>& warnings) {
+  if (!fits.empty()) j["lift_tables"] = table_fits_to_json(fits);
+  if (!warnings.empty()) j["program_warnings"] = warnings;
+}
+
 nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing) {
   nlohmann::json j;
   j["case"] = case_to_json(r.resolved);
@@ -84,6 +115,7 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
       {"preload_N", r.derived.preload_N},
   };
   j["lift_error"] = {{"mode", r.resolved.lift_error.mode}, {"points", r.lift_error_knots}};
+  add_program_reports(j, r.table_fits, r.program_warnings);
   const SolverSettings& s = r.resolved.solver;
   j["solver"] = {
       {"method", s.method},
@@ -148,6 +180,7 @@ nlohmann::json theory_to_json(const TheoryResult& r) {
   j["modal_frequencies_rad_per_s"] = r.modal_frequencies;
   j["spring_modes_rad_per_s"] = r.spring_modes;
   j["spring_modes_closed_form_rad_per_s"] = r.spring_modes_closed_form;
+  add_program_reports(j, r.table_fits, r.program_warnings);
   return j;
 }
 

@@ -6,6 +6,7 @@
 
 #include "engine/case_keys.h"
 #include "engine/inspection_file.h"
+#include "engine/lift_table_file.h"
 #include "reference/input_error.h"
 #include "reference/rigid_kinematics.h"
 #include "reference/cam_follower_system.h"
@@ -148,7 +149,9 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
 
 }  // namespace
 
-SimulationResult simulate_case(const Case& c) {
+SimulationResult simulate_case(const Case& given) {
+  Case c = given;
+  load_case_tables(c);
   validate_case(c);
   const auto start = std::chrono::steady_clock::now();
   const Excitation excitation = build_excitation(c);
@@ -157,6 +160,8 @@ SimulationResult simulate_case(const Case& c) {
   r.resolved = c;
   r.derived = system.derived();
   r.lift_error_knots = excitation.knots.angle_rad.size();
+  r.table_fits = system.program().table_fits();
+  r.program_warnings = system.program().warnings();
   const double omega = system.derived().omega_rad_per_s;
 
   if (c.analysis == "kinematic") {
@@ -211,8 +216,10 @@ SimulationResult simulate_case(const Case& c) {
   return r;
 }
 
-std::string rk4_stability_warning(const Case& c) {
-  if (c.solver.method != "rk4" || c.analysis == "kinematic") return "";
+std::string rk4_stability_warning(const Case& given) {
+  if (given.solver.method != "rk4" || given.analysis == "kinematic") return "";
+  Case c = given;
+  load_case_tables(c);
   const CamFollowerSystem system(c.model);
   double w_max = natural_frequencies(system).torsional_rad_per_s;
   for (double w : translational_modal_frequencies(system)) w_max = std::max(w_max, w);
@@ -228,7 +235,9 @@ std::string rk4_stability_warning(const Case& c) {
          "(a smaller step, or solver.method = rk45 or cvode)";
 }
 
-TheoryResult theory_case(const Case& c) {
+TheoryResult theory_case(const Case& given) {
+  Case c = given;
+  load_case_tables(c);
   const CamFollowerSystem system(c.model);
   return {c,
           system.derived(),
@@ -236,7 +245,9 @@ TheoryResult theory_case(const Case& c) {
           natural_frequencies(system),
           translational_modal_frequencies(system),
           spring_chain_modal_frequencies(c.model.spring),
-          spring_chain_closed_form_modes(c.model.spring)};
+          spring_chain_closed_form_modes(c.model.spring),
+          system.program().table_fits(),
+          system.program().warnings()};
 }
 
 }  // namespace coscad

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "engine/case.h"
+#include "reference/lift_table.h"
 #include "reference/criteria.h"
 #include "reference/theoretical_characteristics.h"
 #include "solvers/ode_system.h"
@@ -42,6 +43,8 @@ struct SimulationResult {
   std::size_t events_located = 0;    // over the whole run
   std::vector<SolverEvent> events;   // in the reported cycle
   std::size_t lift_error_knots = 0;  // discrete lift-error points (0: none)
+  std::vector<TableFitSummary> table_fits;    // lift tables of the program
+  std::vector<std::string> program_warnings;  // CamProgram::warnings()
   double wall_time_s = 0.0;
 };
 
@@ -64,6 +67,7 @@ class SolverFailure : public std::runtime_error {
 };
 
 // Throws InputError for an inconsistent case, SolverFailure for a failed run.
+// Tables the case names are read first (lift_table_file.h).
 SimulationResult simulate_case(const Case& c);
 
 // RK4's stability on the stiffest mode of the case (issue 6): h w_max for
@@ -81,6 +85,8 @@ struct TheoryResult {
   std::vector<double> modal_frequencies;             // translational, ascending
   std::array<double, 3> spring_modes;                // chain alone, eigensolver
   std::array<double, 3> spring_modes_closed_form;    // A.12
+  std::vector<TableFitSummary> table_fits;
+  std::vector<std::string> program_warnings;
 };
 
 TheoryResult theory_case(const Case& c);

@@ -40,6 +40,36 @@ CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p,
   inverse_.roller = 1.0 / p.follower.roller_mass_kg;
   inverse_.follower = 1.0 / d.follower_mass_kg;
   for (std::size_t i = 0; i < 3; ++i) inverse_.chain[i] = 1.0 / d.chain.mass_kg[i];
+  for (const SegmentSpec& s : p.program.segments) {
+    if (s.work_load_N) constant_load_ = false;
+  }
+  if (!p.follower.work_load_table_deg.empty()) constant_load_ = false;
+  for (std::size_t i = 0; i < program_->segments().size(); ++i) {
+    const auto& specs = p.program.segments;
+    const bool given = p.program.segments_given || p.program.motion != "table";
+    segment_load_N_.push_back(given && i < specs.size() && specs[i].work_load_N ? *specs[i].work_load_N
+                                                                                : p.follower.work_load_N);
+  }
+}
+
+double CamFollowerSystem::variable_work_load_N(double theta) const {
+  double load = segment_load_N_[program_->segment_index(theta)];
+  const std::vector<double>& deg = params_.follower.work_load_table_deg;
+  if (deg.empty()) return load;
+  const std::vector<double>& f = params_.follower.work_load_table_N;
+  const double w = wrap_angle(theta) * 180.0 / std::numbers::pi;
+  // Periodic: the interval [last, first + 360) wraps.
+  const std::size_t n = deg.size();
+  const std::size_t hi = static_cast<std::size_t>(std::upper_bound(deg.begin(), deg.end(), w) - deg.begin());
+  const std::size_t a = hi == 0 ? n - 1 : hi - 1, b = hi == n ? 0 : hi;
+  double x0 = deg[a], x1 = deg[b];
+  double x = w;
+  if (x1 <= x0) {  // across the wrap
+    x1 += 360.0;
+    if (x < x0) x += 360.0;
+  }
+  const double u = (x - x0) / (x1 - x0);
+  return load + f[a] + u * (f[b] - f[a]);
 }
 
 std::vector<double> CamFollowerSystem::initial_state() const {
@@ -48,6 +78,24 @@ std::vector<double> CamFollowerSystem::initial_state() const {
   x[0] = -params_.camshaft.bearing_damping_N_m_s_per_rad * w /
          params_.camshaft.torsional_stiffness_N_m_per_rad;
   x[dof_] = w;
+  const double load = work_load_N(x[0]);
+  if (load != 0.0) {
+    const ContactState c = contact_at(x.data());
+    const double k_contact = c.y_sq / (c.r2 * c.compliance_m_per_N);  // K_h cos^2(phi)
+    const double k_vs = params_.camshaft.transverse_stiffness_N_per_m;
+    const double k_f = params_.follower.stiffness_N_per_m;
+    const double k_eq = 1.0 / (1.0 / k_vs + 1.0 / k_contact + 1.0 / k_f);
+    const double df = load * k_eq / (k_eq + params_.spring.stiffness_N_per_m);
+    x[1] = -df / k_vs;
+    x[2] = x[1] - df / k_contact;
+    x[3] = x[2] - df / k_f;
+    if (dof_ == 7) {
+      const std::array<double, 3> r = spring_chain_static_shape(derived_.chain);  // M1, M2, M3
+      x[4] = r[2] * x[3];
+      x[5] = r[1] * x[3];
+      x[6] = r[0] * x[3];
+    }
+  }
   return x;
 }
 
@@ -221,7 +269,7 @@ void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
     spring_on_follower = params_.spring.stiffness_N_per_m * y3 + d.chain.total_damping_N_s_per_m * v3;
   }
   const double y3_acc =
-      (follower_link - spring_on_follower - fp.work_load_N - friction) * inverse_.follower;
+      (follower_link - spring_on_follower - work_load_N(theta) - friction) * inverse_.follower;
 
   acc[0] = theta_acc;
   acc[1] = y1_acc;

@@ -18,7 +18,7 @@
 //   M2 y5'' = C3 (y4'-y5') + K3 (y4-y5) - C2 (y5'-y6') - K2 (y5-y6)
 //   M1 y6'' = C2 (y5'-y6') + K2 (y5-y6) - C1 y6' - K1 y6
 // with F_spring = C4 (y3'-y4') + K4 (y3-y4) (surge) or K_rs y3 + C_rs y3'
-// (no surge, M_f + M_rs/3), and
+// (no surge, M_f + irs0_lumped_mass_fraction M_rs, 0 by default), and
 //   F_v  = max(0, K_h(theta) cos^2(phi) (s + y1 - y2) + F_p)   (4.4, jump)
 //   F_c  = F_v / cos(phi)                                        (4.5)
 //   F_cb = C_cb F_c |sin phi| (2A + B)/B, opposing y3'           (4.15-4.17)
@@ -50,7 +50,7 @@ struct DerivedProperties {
   double total_mass_kg;                    // M_c = cam + M_cs
   double total_inertia_kg_m2;              // I_c = cam + I_cs
   double follower_damping_N_s_per_m;       // C_f (4.13)
-  double follower_mass_kg;                 // M_f, plus M_rs/3 without surge
+  double follower_mass_kg;                 // M_f, plus irs0_lumped_mass_fraction M_rs without surge
   double friction_factor;                  // C_cb (2A + B)/B
   SpringChain chain;
 };
@@ -89,7 +89,11 @@ class CamFollowerSystem {
   void rhs(double t, std::span<const double> x, std::span<double> dxdt) const;
 
   // Static equilibrium with the steady shaft twist theta_c = -C_b w / K_sf
-  // and theta_c' = w (model notes), at t = 0.
+  // and theta_c' = w (model notes), at t = 0, under the work load at that
+  // cam angle: F_w pushes the follower onto the cam and the chain
+  // (follower, contact, camshaft in series, K_eq) shares it with the return
+  // spring, so the contact carries dF = F_w K_eq / (K_eq + K_rs) more and
+  // y3 = -dF / K_eq (the spring's masses in its static shape).
   std::vector<double> initial_state() const;
 
   SystemSample sample(double t, std::span<const double> x) const;
@@ -143,6 +147,11 @@ class CamFollowerSystem {
   void values_with(double t, std::span<const double> x, const PositionTerms& contact,
                    std::span<double> g) const;
 
+  // F_w at cam angle theta [N], positive opposing the lift (parameters.h).
+  double work_load_N(double theta_rad) const {
+    return constant_load_ ? params_.follower.work_load_N : variable_work_load_N(theta_rad);
+  }
+
   const CamFollowerParameters& parameters() const { return params_; }
   const DerivedProperties& derived() const { return derived_; }
   const CamProgram& program() const { return *program_; }
@@ -173,7 +182,11 @@ class CamFollowerSystem {
   // g of values() from the contact at x.
   void event_values(const ContactState& c, std::span<const double> x, std::span<double> g) const;
 
+  double variable_work_load_N(double theta_rad) const;
+
   CamFollowerParameters params_;
+  bool constant_load_ = true;            // F_w = follower.work_load_N everywhere
+  std::vector<double> segment_load_N_;   // F_w's constant on each segment
   std::shared_ptr<const CamProgram> program_;
   std::shared_ptr<const LiftProfile> lift_;
   bool ideal_lift_;             // lift_ is program_: call it without the virtual dispatch

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "reference/input_error.h"
+#include "reference/lift_table.h"
 
 namespace coscad {
 
@@ -32,44 +34,160 @@ const char* segment_kind_name(SegmentKind kind) {
   return "?";
 }
 
+LiftValues table_curve_at(const TableCurve& table, double theta_rad) { return table.at(theta_rad); }
+
+namespace {
+// Dwells found in a table: the fitted lift stays within this many roundings
+// (a rounded table of a constant reads one value, its fit wanders by less
+// than a rounding), over at least kMinFoundDwellDeg (shorter flats are the
+// top of a nose or the turn of a ramp, not dwells).
+constexpr double kDwellRoundings = 3.0;
+constexpr double kMinFoundDwellDeg = 15.0;
+// Level tolerance of a table program: the fit's own rounding-level wander
+// (1e-9 m for tables written with every digit).
+double table_level_tolerance(const TableFitSummary& f) { return std::max(kDwellRoundings * f.rounding_m, 1e-9); }
+}  // namespace
+
+// Whole-cam table without segments: dwell where the fitted lift is
+// constant within the tolerance, rise where it increases, return where it
+// decreases (split at its turning points).
+void CamProgram::add_segments_from_table(const ProgramSpec& spec) {
+  const TableCurve& curve = *tables_.front();
+  const std::vector<double>& deg = curve.knot_angles_deg();
+  std::vector<double> s = curve.fitted_at_knots();
+  std::vector<double> angles = deg;
+  angles.push_back(360.0);
+  s.push_back(s.front());
+  const double tol = table_level_tolerance(curve.summary());
+  const std::size_t n = angles.size();
+  // Dwell runs, greedy from the left.
+  std::vector<std::pair<std::size_t, std::size_t>> dwells;
+  for (std::size_t i = 0; i + 1 < n;) {
+    double lo = s[i], hi = s[i];
+    std::size_t j = i;
+    while (j + 1 < n && std::max(hi, s[j + 1]) - std::min(lo, s[j + 1]) <= tol) {
+      ++j;
+      lo = std::min(lo, s[j]);
+      hi = std::max(hi, s[j]);
+    }
+    if (angles[j] - angles[i] >= kMinFoundDwellDeg) {
+      dwells.emplace_back(i, j);
+      i = j;
+    } else {
+      ++i;
+    }
+  }
+  std::vector<SegmentSpec> found;
+  auto add = [&](SegmentKind kind, std::size_t end) { found.emplace_back(kind, angles[end], "table"); };
+  // Moving stretch [a, b]: cut at each turning point (a reversal by more
+  // than the tolerance from the running extreme).
+  auto moving = [&](std::size_t a, std::size_t b) {
+    if (a >= b) return;
+    std::size_t extreme = a;
+    int direction = 0;  // +1 rising, -1 falling
+    for (std::size_t k = a + 1; k <= b; ++k) {
+      if (direction == 0) {
+        if (std::abs(s[k] - s[a]) > tol) direction = s[k] > s[a] ? 1 : -1, extreme = k;
+        continue;
+      }
+      if ((direction > 0 && s[k] >= s[extreme]) || (direction < 0 && s[k] <= s[extreme])) {
+        extreme = k;
+      } else if (std::abs(s[k] - s[extreme]) > tol) {
+        add(direction > 0 ? SegmentKind::rise : SegmentKind::fall, extreme);
+        direction = -direction;
+        extreme = k;
+      }
+    }
+    add(direction >= 0 ? SegmentKind::rise : SegmentKind::fall, b);
+  };
+  std::size_t at = 0;
+  for (const auto& [i, j] : dwells) {
+    moving(at, i);
+    add(SegmentKind::dwell, j);
+    at = j;
+  }
+  moving(at, n - 1);
+  (void)spec;
+  segments_spec_ = std::move(found);
+}
+
 CamProgram::CamProgram(const ProgramSpec& spec) {
-  if (!(std::isfinite(spec.lift_m) && spec.lift_m > 0.0 && spec.lift_m <= 1.0)) {
+  const bool whole_table = spec.motion == "table";
+  if (!whole_table && !(std::isfinite(spec.lift_m) && spec.lift_m > 0.0 && spec.lift_m <= 1.0)) {
     throw_input_error("program.lift_m", "a lift in (0, 1] m", format_number(spec.lift_m));
   }
-  if (spec.segments.empty()) {
+  level_tolerance_ = 1e-9 * spec.lift_m;  // rounding of typed lifts
+  segments_spec_ = spec.segments;
+  if (whole_table) {
+    if (!spec.table) {
+      throw_input_error("program.table_file", "the path of a lift table CSV for program.motion = table", "none");
+    }
+    tables_.push_back(std::make_shared<const TableCurve>(*spec.table, true, 0.0, 360.0, spec.table_rounding_m,
+                                                         spec.table_smoothing, std::nullopt));
+    level_tolerance_ = table_level_tolerance(tables_.front()->summary());
+    if (!spec.segments_given) add_segments_from_table(spec);
+  }
+  if (segments_spec_.empty()) {
     throw_input_error("program.segment", "at least one segment covering 0-360 deg", "none");
   }
   double start_deg = 0.0;
   double level = 0.0;
-  const double level_tolerance = 1e-9 * spec.lift_m;  // rounding of typed lifts
-  for (std::size_t i = 0; i < spec.segments.size(); ++i) {
-    const SegmentSpec& s = spec.segments[i];
+  for (std::size_t i = 0; i < segments_spec_.size(); ++i) {
+    const SegmentSpec& s = segments_spec_[i];
     const std::string key = "program.segment[" + std::to_string(i + 1) + "]";
     if (!(std::isfinite(s.end_deg) && s.end_deg > start_deg && s.end_deg <= 360.0)) {
       throw_input_error(key + ".end_deg",
                         "an angle in (" + format_number(start_deg) + ", 360] deg (after the previous end)",
                         format_number(s.end_deg));
     }
-    Segment seg{s.kind, start_deg * kDegToRad, s.end_deg * kDegToRad, level, 0.0, nullptr};
-    if (s.kind != SegmentKind::dwell) {
+    Segment seg{s.kind, start_deg * kDegToRad, s.end_deg * kDegToRad, level, 0.0, nullptr, nullptr};
+    const std::string& motion = s.motion.empty() ? spec.motion : s.motion;
+    if (whole_table) {
+      seg.table = tables_.front();
+      seg.start_level_m = seg.table->at(seg.start_rad).s;
+      level = seg.table->at(seg.end_rad).s;
+      seg.travel_m = s.kind == SegmentKind::dwell ? 0.0 : std::abs(level - seg.start_level_m);
+    } else if (motion == "table") {
+      if (!s.table) throw_input_error(key + ".table_file", "the path of a lift table CSV for motion = table", "none");
+      try {
+        seg.table = std::make_shared<const TableCurve>(*s.table, false, start_deg, s.end_deg, spec.table_rounding_m,
+                                                       s.table_smoothing ? s.table_smoothing : spec.table_smoothing, level);
+      } catch (const InputError& e) {
+        throw InputError(key + ": " + e.what());
+      }
+      tables_.push_back(seg.table);
+      level_tolerance_ = std::max(level_tolerance_, table_level_tolerance(seg.table->summary()));
+      level = seg.table->at(seg.end_rad).s;
+      const double travel = level - seg.start_level_m;
+      seg.travel_m = std::abs(travel);
+      const bool fits = s.kind == SegmentKind::dwell ? seg.travel_m <= level_tolerance_
+                        : s.kind == SegmentKind::rise ? travel > 0.0 : travel < 0.0;
+      if (!fits) {
+        throw_input_error(key, std::string("a table that ") + (s.kind == SegmentKind::dwell ? "holds its level" :
+                                                               s.kind == SegmentKind::rise ? "ends above its start" : "ends below its start") +
+                                   " (kind " + segment_kind_name(s.kind) + ")",
+                          "a change of " + format_number(travel) + " m in " + s.table->source);
+      }
+    } else if (s.kind != SegmentKind::dwell) {
       const double travel = s.lift_m == 0.0 ? spec.lift_m : s.lift_m;
       if (!(std::isfinite(travel) && travel > 0.0 && travel <= 1.0)) {
         throw_input_error(key + ".lift_m", "a travel in (0, 1] m", format_number(travel));
       }
       seg.travel_m = travel;
-      const std::string& motion = s.motion.empty() ? spec.motion : s.motion;
+      const std::vector<double>& coefficients =
+          s.polynomial_coefficients.empty() ? spec.polynomial_coefficients : s.polynomial_coefficients;
       try {
-        seg.law = make_motion_law(motion, spec.polynomial_coefficients);
+        seg.law = make_motion_law(motion, coefficients);
       } catch (const InputError& e) {
         throw InputError(key + "." + e.what());
       }
       level += s.kind == SegmentKind::rise ? travel : -travel;
-      if (level < -level_tolerance) {
-        throw_input_error(key, "a lift that stays at or above the base circle (s >= 0 m)",
-                          "s = " + format_number(level) + " m at its end");
-      }
     }
-    max_level_ = std::max(max_level_, level);
+    if (level < -level_tolerance_) {
+      throw_input_error(key, "a lift that stays at or above the base circle (s >= 0 m)",
+                        "s = " + format_number(level) + " m at its end");
+    }
+    max_level_ = std::max(max_level_, std::max(level, seg.start_level_m));
     segments_.push_back(seg);
     start_deg = s.end_deg;
   }
@@ -77,7 +195,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     throw_input_error("program.segment", "segments covering 0-360 deg (last end_deg = 360)",
                       "last end_deg = " + format_number(start_deg));
   }
-  if (std::abs(level) > level_tolerance) {
+  if (std::abs(level) > level_tolerance_) {
     throw_input_error("program.segment", "a closed program (total rise = total return)",
                       "final lift " + format_number(level) + " m");
   }
@@ -86,27 +204,77 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     const double h = seg.kind == SegmentKind::rise ? seg.travel_m : -seg.travel_m;
     pieces_.push_back({seg.end_rad, seg.start_rad, 1.0 / beta, h / beta, h / (beta * beta),
                        h / (beta * beta * beta), h, seg.start_level_m, seg.law.get(),
-                       seg.law ? seg.law->closed_form() : ClosedForm{}});
+                       seg.law ? seg.law->closed_form() : ClosedForm{}, seg.table.get()});
   }
+  check_continuity();
 }
 
+std::vector<TableFitSummary> CamProgram::table_fits() const {
+  std::vector<TableFitSummary> v;
+  for (const auto& t : tables_) v.push_back(t->summary());
+  return v;
+}
+
+// A user polynomial or a segment table must start and end at rest where
+// its neighbours are at rest: report the steps in velocity and acceleration
+// at its ends.
+void CamProgram::check_continuity() {
+  const std::size_t n = segments_.size();
+  if (n < 2) return;
+  auto own = [&](std::size_t i) {
+    const Segment& s = segments_[i];
+    return (s.law && s.law->name() == "user_polynomial") || (s.table && !tables_.front()->summary().periodic) ||
+           (s.table && s.table != segments_[(i + n - 1) % n].table);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t prev = (i + n - 1) % n;
+    if (!own(i) && !own(prev)) continue;
+    if (segments_[i].table && segments_[i].table == segments_[prev].table) continue;  // one smooth curve
+    const LiftValues left = piece_at(pieces_[prev], pieces_[prev].end_rad);
+    const LiftValues right = piece_at(pieces_[i], pieces_[i].start_rad);
+    // Thresholds, of the larger segment's own velocity and acceleration
+    // units (travel / beta^k): 1e-6 for polynomials, far above rounding
+    // (1e-15) and far below any step a designer would accept unknowingly;
+    // at a table's end the fit of rounded rows leaves steps of its noise
+    // (a 1 um table over 90 deg: 5e-4 of the velocity unit, 5e-2 of the
+    // acceleration unit), so there 1e-2 and 0.2.
+    const bool table_end = (segments_[i].table != nullptr) || (segments_[prev].table != nullptr);
+    const double rel_v = table_end ? 1e-2 : 1e-6, rel_a = table_end ? 0.2 : 1e-6;
+    double unit_v = 0.0, unit_a = 0.0;
+    for (std::size_t k : {prev, i}) {
+      const double beta = segments_[k].end_rad - segments_[k].start_rad;
+      unit_v = std::max(unit_v, segments_[k].travel_m / beta);
+      unit_a = std::max(unit_a, segments_[k].travel_m / (beta * beta));
+    }
+    const double dv = right.ds - left.ds, da = right.d2s - left.d2s;
+    char buffer[3][32];
+    std::snprintf(buffer[0], sizeof buffer[0], "%.6g", segments_[i].start_rad / kDegToRad);
+    std::snprintf(buffer[1], sizeof buffer[1], "%.4g", dv);
+    std::snprintf(buffer[2], sizeof buffer[2], "%.4g", da);
+    const std::string where = std::string("at ") + buffer[0] + " deg (end of program.segment[" +
+                              std::to_string(prev + 1) + "], start of program.segment[" + std::to_string(i + 1) + "])";
+    if (std::abs(dv) > rel_v * unit_v) {
+      warnings_.push_back(std::string("the lift velocity jumps by ") + buffer[1] + " m/rad " + where +
+                          ": a velocity step is an impact on the follower");
+    }
+    if (std::abs(da) > rel_a * unit_a) {
+      warnings_.push_back(std::string("the lift acceleration jumps by ") + buffer[2] + " m/rad^2 " + where +
+                          ": an acceleration step is a force step");
+    }
+  }
+}
 
 bool CamProgram::is_upper_dwell(std::size_t index) const {
   const Segment& s = segments_[index];
   return s.kind == SegmentKind::dwell && max_level_ > 0.0 &&
-         std::abs(s.start_level_m - max_level_) <= 1e-9 * max_level_;
+         std::abs(s.start_level_m - max_level_) <= level_tolerance_;
 }
 
 std::vector<double> CamProgram::acceleration_discontinuities() const {
   std::vector<double> out;
   auto scale = [](const Segment& seg) {  // travel / beta^2, the law's acceleration unit
-    if (seg.kind == SegmentKind::dwell) return 0.0;
     const double b = seg.end_rad - seg.start_rad;
     return seg.travel_m / (b * b);
-  };
-  auto accel = [&](const Segment& seg, double u) {
-    if (seg.kind == SegmentKind::dwell) return 0.0;
-    return (seg.kind == SegmentKind::rise ? 1.0 : -1.0) * scale(seg) * seg.law->at(u).a;
   };
   // A law's end acceleration is computed, so a zero comes out as rounding
   // (the cycloid's 2 pi sin(2 pi) is -2.4e-16, not 0). A step is a jump of
@@ -117,9 +285,14 @@ std::vector<double> CamProgram::acceleration_discontinuities() const {
     const Segment& s = segments_[i];
     const double beta = s.end_rad - s.start_rad;
     // The start of this segment against the end of the previous one.
-    const Segment& prev = segments_[(i + segments_.size() - 1) % segments_.size()];
-    const double unit = std::max(scale(prev), scale(s));
-    if (std::abs(accel(prev, 1.0) - accel(s, 0.0)) > kStepRelative * unit) out.push_back(s.start_rad);
+    const std::size_t p = (i + segments_.size() - 1) % segments_.size();
+    const Segment& prev = segments_[p];
+    if (!(s.table && s.table == prev.table)) {  // one fitted curve is C2 across its segments
+      const double unit = std::max(scale(prev), scale(s));
+      const double before = piece_at(pieces_[p], pieces_[p].end_rad).d2s;
+      const double after = piece_at(pieces_[i], pieces_[i].start_rad).d2s;
+      if (std::abs(before - after) > kStepRelative * unit) out.push_back(s.start_rad);
+    }
     if (s.law) {
       for (double u : s.law->acceleration_steps()) out.push_back(s.start_rad + u * beta);
     }

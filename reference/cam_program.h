@@ -7,7 +7,10 @@
 // holds its level. The program starts at level 0 and must come back to it.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "reference/lift.h"
@@ -21,18 +24,40 @@ enum class SegmentKind { dwell, rise, fall };
 // "dwell", "rise", "return".
 const char* segment_kind_name(SegmentKind kind);
 
+struct LiftTable;   // lift_table.h
+class TableCurve;   // lift_table.h
+struct TableFitSummary;
+
 struct SegmentSpec {
+  SegmentSpec() = default;
+  SegmentSpec(SegmentKind k, double end, std::string law = {}, double lift = 0.0)
+      : kind(k), end_deg(end), motion(std::move(law)), lift_m(lift) {}
   SegmentKind kind = SegmentKind::dwell;
   double end_deg = 0.0;
-  std::string motion;     // empty: the program's motion
+  std::string motion;     // empty: the program's motion; "table": its own table
   double lift_m = 0.0;    // travel of a rise or return; 0: the program's lift
+  // user_polynomial of this segment; empty: the program's coefficients.
+  std::vector<double> polynomial_coefficients;
+  // motion "table": the file (resolved by the engine) and its rows.
+  std::string table_file;
+  std::shared_ptr<const LiftTable> table;
+  std::optional<double> table_smoothing;  // SM; unset: the program's, else the rows
+  std::optional<double> work_load_N;      // F_w on this segment; unset: the follower's
 };
 
 struct ProgramSpec {
+  // A law of motion_law.h, or "table": the whole cam from `table`.
   std::string motion = "cycloidal";
   double lift_m = 0.0254;
   std::vector<double> polynomial_coefficients;  // for motion "user_polynomial"
   std::vector<SegmentSpec> segments;
+  // Set once a case file or --set gives segments: a whole-cam table without
+  // them finds its own (dwell, rise, return from the fitted lift).
+  bool segments_given = false;
+  std::string table_file;
+  std::shared_ptr<const LiftTable> table;
+  std::optional<double> table_smoothing;   // SM; unset: the number of rows
+  std::optional<double> table_rounding_m;  // q; unset: read off the decimals
 };
 
 struct Segment {
@@ -41,7 +66,8 @@ struct Segment {
   double end_rad;
   double start_level_m;  // lift at the start of the segment
   double travel_m;       // h of a rise or return, 0 for a dwell
-  MotionLawPtr law;      // null for a dwell
+  MotionLawPtr law;      // null for a dwell and a table segment
+  std::shared_ptr<const TableCurve> table;  // the fitted table the segment reads, if any
 };
 
 class CamProgram final : public LiftProfile {
@@ -60,6 +86,13 @@ class CamProgram final : public LiftProfile {
   // A dwell held at the highest level of the program (the "upper dwell" of
   // Tables 6.3 and later).
   bool is_upper_dwell(std::size_t index) const;
+  // The fitted tables, what they used and how far they depart from their
+  // rows (empty without tables).
+  std::vector<TableFitSummary> table_fits() const;
+  // Steps in velocity or acceleration where a user polynomial or a segment
+  // table meets its neighbours (one sentence each; the thesis laws' own
+  // steps are not repeated here).
+  const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
   // What at() reads of a segment, precomputed from it: the law's
@@ -76,13 +109,23 @@ class CamProgram final : public LiftProfile {
     double start_level_m;
     const MotionLaw* law;  // null for a dwell
     ClosedForm form;       // law->closed_form(): evaluated inline when it is one
+    const TableCurve* table;  // a fitted table: read it instead
   };
   std::size_t piece_index(double w) const;  // w in [0, 2 pi)
+  static LiftValues piece_at(const Piece& p, double w);
+  void add_segments_from_table(const ProgramSpec& spec);
+  void check_continuity();
 
+  std::vector<SegmentSpec> segments_spec_;  // given, or found in a whole-cam table
   std::vector<Segment> segments_;
   std::vector<Piece> pieces_;
+  std::vector<std::shared_ptr<const TableCurve>> tables_;
+  std::vector<std::string> warnings_;
   double max_level_ = 0.0;
+  double level_tolerance_ = 0.0;  // upper dwell: levels this close to the highest
 };
+
+LiftValues table_curve_at(const TableCurve& table, double theta_rad);  // lift_table.h, out of line
 
 // The lift evaluation is the model's innermost call: inline, and reading
 // the precomputed pieces.
@@ -100,7 +143,11 @@ inline std::size_t CamProgram::segment_index(double theta) const {
 
 inline LiftValues CamProgram::at(double theta) const {
   const double w = wrap_angle(theta);
-  const Piece& p = pieces_[piece_index(w)];
+  return piece_at(pieces_[piece_index(w)], w);
+}
+
+inline LiftValues CamProgram::piece_at(const Piece& p, double w) {
+  if (p.table) return table_curve_at(*p.table, w);
   if (!p.law) return {p.start_level_m, 0.0, 0.0, 0.0};
   const double u_raw = (w - p.start_rad) * p.inverse_beta;
   const double u = u_raw < 0.0 ? 0.0 : (1.0 < u_raw ? 1.0 : u_raw);  // std::clamp(u_raw, 0, 1)

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "reference/cam_program.h"
 
@@ -47,7 +48,14 @@ struct FollowerParameters {
   double guide_a_m = 0.111125;             // A (Fig. 4.8)
   double guide_b_m = 0.0762;               // B (Fig. 4.8)
   double friction_coefficient = 0.08;      // C_cb (4.16)
-  double work_load_N = 0.0;                // F_w, constant, opposing the lift
+  // F_w: the work load on the follower, positive opposing the lift (it
+  // pushes the follower onto the cam). F_w(theta) = the segment's constant
+  // (program.segment.N.work_load_N) where one is given, else work_load_N,
+  // plus the work-load table at theta (periodic, linear between rows).
+  double work_load_N = 0.0;
+  std::string work_load_file;               // the table's file (engine)
+  std::vector<double> work_load_table_deg;  // its rows: cam angle [deg] ...
+  std::vector<double> work_load_table_N;    // ... and load [N]
 };
 
 enum class SpringDampingSplit {

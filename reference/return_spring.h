@@ -28,6 +28,19 @@ struct SpringChain {
 
 SpringChain make_spring_chain(const SpringParameters& spring);
 
+// The spring mass that moves with the follower when the motion is slow
+// against the chain's modes (a rigid follower, thesis 6.2.2): with surge the
+// chain's masses moving in its static deflection shape, sum M_k r_k^2 with
+// r_k the share of the follower's displacement at mass k (the low-frequency
+// term of the chain's dynamic stiffness, K_rs - w^2 sum M_k r_k^2; 0.2076
+// M_rs for A.3, where a continuous spring gives M_rs/3); without surge the
+// lumped share irs0_lumped_mass_fraction M_rs the dynamics carry.
+double spring_moving_mass_kg(const SpringParameters& spring);
+
+// r_k of M1, M2, M3: each mass's share of the follower's displacement in
+// the chain's static deflection (compliance to the ground over the whole).
+std::array<double, 3> spring_chain_static_shape(const SpringChain& chain);
+
 // The three modal frequencies 2, 4, 6 sqrt(K0/M0) [rad/s] (A.12).
 std::array<double, 3> spring_chain_closed_form_modes(const SpringParameters& spring);
 

@@ -4,13 +4,18 @@
 #include <cmath>
 #include <numbers>
 
+#include "reference/return_spring.h"
+
 namespace coscad {
 
 std::vector<SystemSample> rigid_cycle(const CamFollowerSystem& sys, double step_deg) {
   const CamFollowerParameters& p = sys.parameters();
   const DerivedProperties& d = sys.derived();
   const double w = d.omega_rad_per_s;
-  const double m_e = p.follower.roller_mass_kg + p.follower.mass_kg + p.spring.mass_kg / 3.0;
+  // The dynamics' own moving mass: M_r, M_f with any lumped spring share
+  // (d.follower_mass_kg), and with surge the chain's quasi-static share.
+  const double m_e = p.follower.roller_mass_kg + d.follower_mass_kg +
+                     (p.spring.surge ? spring_moving_mass_kg(p.spring) : 0.0);
   const int n = static_cast<int>(std::lround(360.0 / step_deg));
   std::vector<SystemSample> out;
   out.reserve(n);
@@ -21,7 +26,7 @@ std::vector<SystemSample> rigid_cycle(const CamFollowerSystem& sys, double step_
     const double a = l.d2s * w * w;
     const double tan_phi = (l.ds - d.geometry.offset_m) / (d.geometry.y0_m + l.s);
     const double sgn_v = l.ds > 0.0 ? 1.0 : (l.ds < 0.0 ? -1.0 : 0.0);
-    const double demand = d.preload_N + p.spring.stiffness_N_per_m * l.s + m_e * a + p.follower.work_load_N;
+    const double demand = d.preload_N + p.spring.stiffness_N_per_m * l.s + m_e * a + sys.work_load_N(theta);
     const double fv = std::max(0.0, demand / (1.0 - d.friction_factor * std::abs(tan_phi) * sgn_v));
     SystemSample s{};
     s.time_s = theta / w;

@@ -3,7 +3,9 @@
 // exactly with the machined lift, a = s''(theta) w^2, and the contact force
 // is what a rigid follower needs:
 //   F_v (1 - C_cb (2A+B)/B |tan phi| sgn v) = F_p + K_rs s + m_e a + F_w,
-// with m_e = M_r + M_f + M_rs/3 (a uniform spring's effective mass),
+// with m_e = M_r + M_f + the spring mass the dynamics move with the
+// follower (spring_moving_mass_kg: the chain's quasi-static share with
+// surge, the lumped share without),
 // clamped at zero (jump); T_c = F_v ds/dtheta.
 #pragma once
 

@@ -87,6 +87,14 @@ class SmoothingSpline {
   static SmoothingSpline fit(std::span<const double> x, std::span<const double> y,
                              std::span<const double> dy, double sm);
 
+  // The periodic variant: knots x_0 < ... < x_{n-1} < x_0 + period, S and
+  // its first two derivatives continuous across the wrap (no natural end
+  // conditions), at least 6 points; x is reduced into [x_0, x_0 + period)
+  // by at(). knots() then has n + 1 entries, the last x_0 + period, and the
+  // coefficients' entry n repeats entry 0.
+  static SmoothingSpline fit_periodic(std::span<const double> x, std::span<const double> y,
+                                      std::span<const double> dy, double sm, double period);
+
   // Value and first two derivatives at any finite x (linear beyond the ends);
   // throws InputError for a non-finite x.
   SplineValue at(double x) const;
@@ -100,6 +108,7 @@ class SmoothingSpline {
   std::span<const double> c() const { return c_; }
   std::span<const double> d() const { return d_; }
 
+  double period() const { return period_; }  // 0: not periodic
   double smoothing_bound() const { return sm_; }  // SM
   // Sum ((S(x_i) - y_i)/dy_i)^2 of the result: SM to rounding when the
   // constraint is active, less when SM exceeds the least-squares line's.
@@ -111,6 +120,7 @@ class SmoothingSpline {
   SmoothingSpline() = default;
 
   std::vector<double> x_, a_, b_, c_, d_;
+  double period_ = 0.0;
   double sm_ = 0.0;
   double constraint_sum_ = 0.0;
   double p_ = 0.0;

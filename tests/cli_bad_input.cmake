@@ -53,3 +53,27 @@ expect_failure("coscad: error: --set: speed_rpm: expected a number in (0, 100000
   sweep speed_rpm=1500,fast --json out.json)
 expect_failure("coscad: error: --set: spring.stifness_N_per_m: expected a known case key (did you mean spring.stiffness_N_per_m?), got an unknown key"
   sweep spring.stifness_N_per_m=1e4,2e4 --json out.json)
+# Lift tables and work-load tables: the file, the line, the expected form
+# and the value received.
+expect_failure("lift_mm_under_m.csv:3: field 2: expected a lift in m up to 1 (the header says lift_m; millimetres given?), got 9"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_mm_under_m.csv --json out.json)
+expect_failure("lift_nan.csv:3: field 2: expected a lift (finite), got nan"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_nan.csv --json out.json)
+expect_failure("lift_few.csv: expected at least 8 data lines of cam angle and lift, got 3"
+  theory --set program.motion=table --set program.table_file=${DATA}/lift_few.csv --json out.json)
+expect_failure("lift_duplicate.csv:4: field 1: expected a cam angle above 1 deg (a duplicate of line 3), got 1"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_duplicate.csv --json out.json)
+expect_failure("lift_decreasing.csv:4: field 1: expected a cam angle above 2 deg (angles increasing), got 1"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_decreasing.csv --json out.json)
+expect_failure("lift_gap.csv:3: field 1: expected a cam angle within 5 deg of the previous row's 0 deg, got 10"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_gap.csv --json out.json)
+expect_failure("lift_open.csv:74: field 2: expected a whole-cam table that closes"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_open.csv --json out.json)
+expect_failure("lift_short.csv:42: field 1: expected a last cam angle within 5 deg of 360"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_short.csv --json out.json)
+expect_failure("lift_short.csv: expected a table covering its segment, 30-150 deg"
+  simulate --set program.segment.2.motion=table --set program.segment.2.table_file=${DATA}/lift_short.csv --json out.json)
+expect_failure("work_load_columns.csv:1: expected a header line 'cam_angle_deg,work_load_N', got 'cam_angle_deg,force'"
+  simulate --set follower.work_load_file=${DATA}/work_load_columns.csv --json out.json --csv out.csv)
+expect_failure("program.table_file 'nosuch.csv': expected a readable CSV file, got no such readable file"
+  simulate --set program.motion=table --set program.table_file=nosuch.csv --json out.json)

@@ -12,6 +12,7 @@
 #include "engine/case_keys.h"
 #include "engine/run.h"
 #include "reference/cam_follower_system.h"
+#include "reference/return_spring.h"
 #include "solvers/rk45_integrator.h"
 #include "tests/plain_view.h"
 
@@ -169,4 +170,143 @@ TEST_CASE("the split right-hand side is the right-hand side to the bit, and RK45
     CHECK(std::get<2>(a) == std::get<2>(b));
     CHECK(std::get<3>(a) == std::get<3>(b));
   }
+}
+
+TEST_CASE("the rigid analysis moves the spring mass the dynamics move", "[system][kinematic]") {
+  // With surge: the low-frequency term of the chain's dynamic stiffness,
+  // F/s = K_rs - w^2 m, solved from the chain's own equations (follower end
+  // held at s = 1, ground at 0) at a frequency far below its first mode.
+  const CamFollowerParameters p = thesis_basic_parameters();
+  const SpringChain c = make_spring_chain(p.spring);
+  const double w = 1e-3 * spring_chain_closed_form_modes(p.spring)[0];
+  // Tridiagonal 3 x 3: mass i between spring i (towards the ground) and i + 1.
+  double diag[3], rhs[3] = {0.0, 0.0, c.stiffness_N_per_m[3]};
+  for (int i = 0; i < 3; ++i) diag[i] = c.stiffness_N_per_m[i] + c.stiffness_N_per_m[i + 1] - w * w * c.mass_kg[i];
+  // Thomas algorithm; off-diagonals -K_{i+1}.
+  double up[3];
+  for (int i = 0; i < 3; ++i) {
+    const double off = i > 0 ? -c.stiffness_N_per_m[i] : 0.0;
+    if (i > 0) {
+      diag[i] -= off * up[i - 1];
+      rhs[i] -= off * rhs[i - 1];
+    }
+    up[i] = -c.stiffness_N_per_m[i + 1] / diag[i];
+    rhs[i] /= diag[i];
+  }
+  double y[3];
+  y[2] = rhs[2];
+  for (int i = 1; i >= 0; --i) y[i] = rhs[i] - up[i] * y[i + 1];
+  const double force = c.stiffness_N_per_m[3] * (1.0 - y[2]);
+  const double low_frequency_mass = (p.spring.stiffness_N_per_m - force) / (w * w);
+  // The w^4 term is 1e-6 of the w^2 term at 1e-3 of the first mode; the
+  // subtraction K_rs - F loses about 1e-10 relative of K_rs over w^2 m.
+  constexpr double kDynamicStiffnessRel = 1e-3;
+  CHECK(spring_moving_mass_kg(p.spring) == Approx(low_frequency_mass).epsilon(kDynamicStiffnessRel));
+  CHECK(spring_moving_mass_kg(p.spring) == Approx(0.20764 * p.spring.mass_kg).epsilon(1e-4));  // hand sum, 5 digits
+
+  // Without surge: the lumped share, which the dynamics add to M_f.
+  CamFollowerParameters q = p;
+  q.spring.surge = false;
+  q.spring.irs0_lumped_mass_fraction = 0.5;
+  CHECK(spring_moving_mass_kg(q.spring) == 0.5 * q.spring.mass_kg);
+
+  // The rigid cycle's contact force uses that mass: on a flat-faced reading
+  // (no friction, no offset) F_v = F_p + K_rs s + m_e a.
+  for (bool surge : {true, false}) {
+    Case k = with({"analysis=kinematic", "follower.friction_coefficient=0"});
+    k.model.spring.surge = surge;
+    k.model.spring.irs0_lumped_mass_fraction = 0.5;
+    const SimulationResult r = simulate_case(k);
+    const double m_e = k.model.follower.roller_mass_kg + k.model.follower.mass_kg + spring_moving_mass_kg(k.model.spring);
+    constexpr double kSumAtol = 1e-9;  // N: rounding of three terms near 1000 N
+    for (const SystemSample& s : r.cycle) {
+      const double demand = r.derived.preload_N + k.model.spring.stiffness_N_per_m * s.lift_m + m_e * s.follower_accel_m_per_s2;
+      REQUIRE(std::abs(s.vertical_force_N - std::max(0.0, demand)) <= kSumAtol);
+    }
+  }
+}
+
+namespace {
+double mean_upper_dwell_force(const SimulationResult& r, const CamProgram& p) {
+  double sum = 0.0;
+  int n = 0;
+  for (const SystemSample& s : r.cycle) {
+    if (p.is_upper_dwell(s.segment)) sum += s.contact_force_N, ++n;
+  }
+  return sum / n;
+}
+}  // namespace
+
+TEST_CASE("a work load is in the initial equilibrium", "[system][work_load]") {
+  for (bool surge : {true, false}) {
+    CamFollowerParameters p = thesis_basic_parameters();
+    p.spring.surge = surge;
+    p.follower.work_load_N = 100.0;
+    const CamFollowerSystem sys(p);
+    const std::vector<double> x = sys.initial_state();
+    std::vector<double> dx(sys.size());
+    sys.rhs(0.0, x, dx);
+    // Forces of order 1e3 N balance to rounding (1e-13 N) over masses of
+    // 0.01-5 kg: accelerations below 1e-9 m/s^2.
+    constexpr double kRestAccel = 1e-9;
+    for (std::size_t i = 1; i < sys.degrees_of_freedom(); ++i) {
+      CHECK(std::abs(dx[sys.degrees_of_freedom() + i]) <= kRestAccel);
+    }
+    CHECK(x[3] < 0.0);  // the load pushes the follower towards the cam
+  }
+}
+
+TEST_CASE("a work-load table of 100 N everywhere is the constant 100 N load", "[system][work_load]") {
+  Case constant = with({"follower.work_load_N=100"});
+  Case table;
+  table.model.follower.work_load_table_deg = {0.0, 90.0, 270.0};
+  table.model.follower.work_load_table_N = {100.0, 100.0, 100.0};
+  const SimulationResult a = simulate_case(constant), b = simulate_case(table);
+  constexpr double kRoundingN = 1e-9;  // N: the same sums, another order
+  CHECK(std::abs(*a.criteria.contact_force_rise_max_N - *b.criteria.contact_force_rise_max_N) <= kRoundingN);
+  CHECK(std::abs(*a.criteria.contact_force_upper_dwell_max_N - *b.criteria.contact_force_upper_dwell_max_N) <= kRoundingN);
+  CHECK(std::abs(*a.criteria.contact_force_return_min_N - *b.criteria.contact_force_return_min_N) <= kRoundingN);
+  CHECK(std::abs(*a.criteria.cam_torque_rise_max_N_m - *b.criteria.cam_torque_rise_max_N_m) <= kRoundingN);
+}
+
+TEST_CASE("a load on the upper dwell alone raises the force there and little else", "[system][work_load]") {
+  const Case base;
+  Case loaded;
+  loaded.model.program.segments[2].work_load_N = 50.0;  // the upper dwell, 150-210 deg
+  const SimulationResult a = simulate_case(base), b = simulate_case(loaded);
+  const CamProgram program(base.model.program);
+  // On the dwell the follower rests on the cam: the contact carries the
+  // load (less the share the spring takes back through the follower's
+  // compliance, K_rs / K_eq = 3e-4); the step on and off rings about that.
+  constexpr double kDwellMeanN = 1.0;  // ringing of a 50 N step averaged over 60 deg
+  CHECK(std::abs(mean_upper_dwell_force(b, program) - mean_upper_dwell_force(a, program) - 50.0) <= kDwellMeanN);
+  // The rise is over before the load comes: its maximum changes only by
+  // what is left of the previous cycle's ringing after the lower dwell
+  // (0.006 N observed).
+  constexpr double kCarryOverN = 0.05;
+  CHECK(std::abs(*b.criteria.contact_force_rise_max_N - *a.criteria.contact_force_rise_max_N) <= kCarryOverN);
+  // The return starts with the ringing of the load's removal.
+  constexpr double kReturnRel = 0.05;  // of the 50 N step
+  CHECK(std::abs(*b.criteria.contact_force_return_max_N - *a.criteria.contact_force_return_max_N) <= kReturnRel * 50.0 * 2);
+}
+
+TEST_CASE("a slow cam's contact force follows the work-load table quasi-statically", "[system][work_load]") {
+  Case c = with({"speed_rpm=30", "solver.method=rk45", "cycles=1", "spring.surge=false"});
+  c.model.follower.work_load_table_deg = {0.0, 100.0, 200.0, 300.0};
+  c.model.follower.work_load_table_N = {0.0, 200.0, -100.0, 50.0};
+  const SimulationResult dynamic = simulate_case(c);
+  Case rigid = c;
+  rigid.analysis = "kinematic";
+  const SimulationResult quasi = simulate_case(rigid);
+  REQUIRE(dynamic.cycle.size() == quasi.cycle.size());
+  // At 30 rpm the inertia terms are 4e-4 of 1500 rpm's and the rigid force
+  // (preload, spring, load, inertia, friction) is the contact force, but for
+  // the ringing the table's kinks and the friction reversals start (0.71 N
+  // observed, 0.1 % of the force).
+  constexpr double kQuasiStaticN = 1.0;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < quasi.cycle.size(); ++k) {
+    worst = std::max(worst, std::abs(dynamic.cycle[k].vertical_force_N - quasi.cycle[k].vertical_force_N));
+  }
+  CHECK(worst <= kQuasiStaticN);
 }

@@ -43,7 +43,7 @@ const std::vector<BadSet> kBadAssignments = {
      "--set: follower.friction_coefficient: expected a number in [0, 2] (dimensionless), got 3"},
     {"program.motion=cubic",
      "--set: program.motion: expected one of parabolic simple_harmonic cycloidal modified_trapezoidal "
-     "polynomial_345 polynomial_4567 modified_sine user_polynomial, got 'cubic'"},
+     "polynomial_345 polynomial_4567 modified_sine user_polynomial table, got 'cubic'"},
     {"spring.surge=maybe", "--set: spring.surge: expected true or false, got the text 'maybe'"},
     {"solver.method=euler", "--set: solver.method: expected one of rk4 rk45 cvode, got 'euler'"},
     {"solver.rtol=0", "--set: solver.rtol: expected a number in (0, 0.1] (relative, rk45 and cvode), got 0"},
@@ -69,8 +69,8 @@ const std::vector<BadSet> kBadAssignments = {
      "--set: program.segment[2].kind: expected one of dwell rise return, got 'hold'"},
     {"program.segment.9.kind=rise", "--set: program.segment: expected segment numbers 1..6, got 9"},
     {"program.segment.2.colour=red",
-     "--set: program.segment[2].colour: expected a segment field: kind, end_deg, motion, lift_m, got an "
-     "unknown field"},
+     "--set: program.segment[2].colour: expected a segment field: kind, end_deg, motion, lift_m, "
+     "polynomial_coefficients, table_file, table_smoothing, work_load_N, got an unknown field"},
     {"program.polynomial_coefficients=0,1,x",
      "--set: program.polynomial_coefficients: expected an array of finite numbers (c0, c1, ... of s(u) = "
      "sum c_k u^k), got the text '0,1,x'"},

@@ -1,0 +1,170 @@
+#include "reference/lift_table.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "reference/input_error.h"
+
+namespace coscad {
+
+namespace {
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+// Angles typed in a table or a case file agree to this (deg): far below any
+// table spacing, far above the rounding of a decimal angle.
+constexpr double kAngleMatchDeg = 1e-6;
+// A lift read twice (the 0 and 360 rows, a segment's first row and the level
+// before it) agrees to two roundings: each is off by up to half a quantum,
+// plus 1e-12 m for lifts written with every digit.
+double two_roundings(double q) { return 2.0 * q + 1e-12; }
+// Rows at rest added on each side of a segment table (see the constructor).
+constexpr std::size_t kRestRows = 8;
+
+std::string row_at(const LiftTable& t, std::size_t i) {
+  return t.source + ":" + std::to_string(t.line[i]);
+}
+}  // namespace
+
+TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, double end_deg,
+                       std::optional<double> rounding_m, std::optional<double> smoothing,
+                       std::optional<double> start_level_m) {
+  const std::size_t rows = t.angle_deg.size();
+  if (rows < kMinTableRows) {
+    throw_input_error(t.source, "at least " + std::to_string(kMinTableRows) + " data lines of cam angle and lift",
+                      std::to_string(rows));
+  }
+  const double q = rounding_m ? *rounding_m : t.detected_rounding_m;
+  summary_.source = t.source;
+  summary_.periodic = periodic;
+  summary_.start_deg = start_deg;
+  summary_.end_deg = end_deg;
+  summary_.rounding_m = q;
+  summary_.rounding_stated = rounding_m.has_value();
+  // dy > 0 is needed by the fit: a lift written with every digit has a
+  // rounding of the last binary digit of its value at most.
+  const double floor_dy = 1e-15;
+  summary_.dy_m = std::max(q / std::sqrt(12.0), floor_dy);
+
+  std::vector<double> x, y, dy;
+  std::vector<std::size_t> used;  // table rows behind x
+  if (periodic) {
+    if (std::abs(t.angle_deg.front()) > kAngleMatchDeg) {
+      throw_input_error(row_at(t, 0) + ": field 1", "the first cam angle 0 deg (a whole-cam table covers 0-360 deg)",
+                        format_number(t.angle_deg.front()));
+    }
+    const std::size_t last = rows - 1;
+    if (t.angle_deg[last] > 360.0 + kAngleMatchDeg) {
+      throw_input_error(row_at(t, last) + ": field 1", "a cam angle in [0, 360] deg", format_number(t.angle_deg[last]));
+    }
+    const bool has_360 = std::abs(t.angle_deg[last] - 360.0) <= kAngleMatchDeg;
+    if (!has_360 && 360.0 - t.angle_deg[last] > kMaxTableGapDeg) {
+      throw_input_error(row_at(t, last) + ": field 1",
+                        "a last cam angle within " + format_number(kMaxTableGapDeg) +
+                            " deg of 360 (a whole-cam table covers 0-360 deg)",
+                        format_number(t.angle_deg[last]));
+    }
+    // Closure: the 360 row repeats the 0 row; without one, the step across
+    // the wrap stays within what the neighbouring slopes allow.
+    const double y0 = t.lift_m.front();
+    double allowed = two_roundings(q);
+    if (!has_360) {
+      const double slope_first = std::abs(t.lift_m[1] - y0) / (t.angle_deg[1] - t.angle_deg[0]);
+      const double slope_last = std::abs(t.lift_m[last] - t.lift_m[last - 1]) / (t.angle_deg[last] - t.angle_deg[last - 1]);
+      allowed += 2.0 * std::max(slope_first, slope_last) * (360.0 - t.angle_deg[last]);
+    }
+    if (std::abs(t.lift_m[last] - y0) > allowed) {
+      throw_input_error(row_at(t, last) + ": field 2",
+                        "a whole-cam table that closes: the lift at " + format_number(t.angle_deg[last]) +
+                            " deg within " + format_number(allowed) + " m of the lift at 0 deg, " + format_number(y0) + " m",
+                        format_number(t.lift_m[last]) + " m");
+    }
+    for (std::size_t i = 0; i < (has_360 ? last : rows); ++i) used.push_back(i);
+  } else {
+    if (t.angle_deg.front() > start_deg + kAngleMatchDeg || t.angle_deg.back() < end_deg - kAngleMatchDeg) {
+      throw_input_error(t.source, "a table covering its segment, " + format_number(start_deg) + "-" +
+                                      format_number(end_deg) + " deg (rows at both ends)",
+                        "cam angles " + format_number(t.angle_deg.front()) + "-" + format_number(t.angle_deg.back()) + " deg");
+    }
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (t.angle_deg[i] >= start_deg - kAngleMatchDeg && t.angle_deg[i] <= end_deg + kAngleMatchDeg) used.push_back(i);
+    }
+    if (used.size() < kMinTableRows || std::abs(t.angle_deg[used.front()] - start_deg) > kAngleMatchDeg ||
+        std::abs(t.angle_deg[used.back()] - end_deg) > kAngleMatchDeg) {
+      throw_input_error(t.source, "at least " + std::to_string(kMinTableRows) + " rows in the segment " +
+                                      format_number(start_deg) + "-" + format_number(end_deg) +
+                                      " deg, one at each end",
+                        std::to_string(used.size()) + " rows");
+    }
+    if (start_level_m && std::abs(t.lift_m[used.front()] - *start_level_m) > two_roundings(q)) {
+      throw_input_error(row_at(t, used.front()) + ": field 2",
+                        "the lift the program reaches at " + format_number(start_deg) + " deg, " +
+                            format_number(*start_level_m) + " m (within the rounding)",
+                        format_number(t.lift_m[used.front()]) + " m");
+    }
+  }
+  for (std::size_t i : used) {
+    x.push_back(t.angle_deg[i] * kDegToRad);
+    y.push_back(t.lift_m[i]);
+    dy.push_back(summary_.dy_m);
+    knot_deg_.push_back(t.angle_deg[i]);
+  }
+  summary_.points = x.size();
+  if (!periodic) {
+    if (start_level_m) {
+      // The curve starts where the program is: a step in lift would be an
+      // impulse in the contact force. A weight of 1e6 holds it there.
+      constexpr double kPinnedWeight = 1e-3;
+      y.front() = *start_level_m;
+      dy.front() = summary_.dy_m * kPinnedWeight;
+    }
+    // A segment starts and ends at rest, as its neighbours do (a dwell, or
+    // a law from rest to rest): rows at the end levels continue the table
+    // on both sides at its end spacings, so the fit's ends have the
+    // neighbours' zero slope, not the free slope of natural end conditions.
+    // Read only between start and end.
+    const double h0 = x[1] - x[0], h1 = x[x.size() - 1] - x[x.size() - 2];
+    const double y0 = y.front(), y1 = y.back(), x0 = x.front(), x1 = x.back();
+    for (std::size_t k = 1; k <= kRestRows; ++k) {
+      x.insert(x.begin(), x0 - static_cast<double>(k) * h0);
+      y.insert(y.begin(), y0);
+      dy.insert(dy.begin(), summary_.dy_m);
+      x.push_back(x1 + static_cast<double>(k) * h1);
+      y.push_back(y1);
+      dy.push_back(summary_.dy_m);
+    }
+  }
+  summary_.smoothing = smoothing ? *smoothing : static_cast<double>(x.size());
+  summary_.smoothing_default = !smoothing.has_value();
+  spline_ = periodic ? SmoothingSpline::fit_periodic(x, y, dy, summary_.smoothing, 2.0 * std::numbers::pi)
+                     : SmoothingSpline::fit(x, y, dy, summary_.smoothing);
+  double sum2 = 0.0;
+  const std::size_t offset = periodic ? 0 : kRestRows;  // the rest rows before the table's
+  for (std::size_t k = 0; k < used.size(); ++k) {
+    const double r = spline_->a()[k + offset] - t.lift_m[used[k]];
+    summary_.max_deviation_m = std::max(summary_.max_deviation_m, std::abs(r));
+    sum2 += r * r;
+  }
+  summary_.rms_deviation_m = std::sqrt(sum2 / static_cast<double>(used.size()));
+}
+
+LiftValues TableCurve::at(double theta) const {
+  const SplineValue v = spline_->at(theta);
+  // d3s: 6 d_i of the interval (0 beyond the ends of a natural spline).
+  const auto k = spline_->knots();
+  double w = theta;
+  if (spline_->period() > 0.0) w -= spline_->period() * std::floor((w - k.front()) / spline_->period());
+  double d3 = 0.0;
+  if (w >= k.front()) {
+    const std::size_t i = static_cast<std::size_t>(std::upper_bound(k.begin(), k.end(), w) - k.begin()) - 1;
+    if (i + 1 < k.size()) d3 = 6.0 * spline_->d()[i];
+  }
+  return {v.s, v.ds, v.d2s, d3};
+}
+
+std::vector<double> TableCurve::fitted_at_knots() const {
+  std::vector<double> v;
+  for (double deg : knot_deg_) v.push_back(spline_->at(deg * kDegToRad).s);
+  return v;
+}
+
+}  // namespace coscad

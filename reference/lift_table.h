@@ -1,0 +1,77 @@
+// Lift tables (a CAD export of a cam: cam angle against lift) turned into a
+// smooth program: the table is fitted by the Reinsch smoothing spline
+// (smoothing_spline.h), periodic over 360 degrees for a whole cam, natural
+// over one segment otherwise, and the fitted curve is the lift with its
+// derivatives (docs/lift-tables.md says how to choose the smoothing).
+//
+// Smoothing. Each tabulated lift carries the error of its rounding: a value
+// rounded to a quantum q is off by a uniform error of standard deviation
+// dy = q / sqrt(12). With that dy the chi-square of the true curve is about
+// the number of points N, so the default SM = N asks for a curve that departs
+// from the table no more than the rounding does, and is otherwise as smooth as
+// possible. q is the table's stated rounding (program.table_rounding_m) or the
+// one its decimals show (a lift written with three decimals in mm: 1 um).
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "reference/lift.h"
+#include "reference/smoothing_spline.h"
+
+namespace coscad {
+
+struct LiftTable {
+  std::string source;               // the file, for messages
+  std::vector<double> angle_deg;    // strictly increasing
+  std::vector<double> lift_m;
+  std::vector<int> line;            // file line of each row
+  double detected_rounding_m = 0.0; // quantum of the written decimals
+};
+
+// How a table was fitted: what the output reports.
+struct TableFitSummary {
+  std::string source;
+  bool periodic = false;       // whole cam
+  double start_deg = 0.0, end_deg = 360.0;
+  std::size_t points = 0;      // rows used
+  double rounding_m = 0.0;     // q
+  bool rounding_stated = false;
+  double dy_m = 0.0;           // q / sqrt(12)
+  double smoothing = 0.0;      // SM
+  bool smoothing_default = true;
+  double max_deviation_m = 0.0;  // max |S(x_i) - y_i|
+  double rms_deviation_m = 0.0;
+};
+
+class TableCurve {
+ public:
+  // Whole cam (periodic): the table covers 0-360 deg (first angle 0, last
+  // within its largest spacing of 360, a 360 row equal to the 0 row within
+  // the rounding) and closes. One segment: the rows inside [start, end] deg,
+  // which the table must cover; the fit passes through start_level_m at the
+  // start (the level the program reaches there). Throws InputError naming
+  // the file and the line.
+  TableCurve(const LiftTable& table, bool periodic, double start_deg, double end_deg,
+             std::optional<double> rounding_m, std::optional<double> smoothing,
+             std::optional<double> start_level_m);
+
+  LiftValues at(double theta_rad) const;  // d3s from the cubic's d
+  const TableFitSummary& summary() const { return summary_; }
+  // The fitted lift at the table's rows (the segment finder reads these).
+  const std::vector<double>& knot_angles_deg() const { return knot_deg_; }
+  std::vector<double> fitted_at_knots() const;
+
+ private:
+  std::optional<SmoothingSpline> spline_;  // set by the constructor
+  TableFitSummary summary_;
+  std::vector<double> knot_deg_;
+};
+
+// Fewest rows a table may have, and the largest spacing between rows.
+constexpr std::size_t kMinTableRows = 8;
+constexpr double kMaxTableGapDeg = 5.0;
+
+}  // namespace coscad
