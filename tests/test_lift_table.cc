@@ -226,3 +226,34 @@ TEST_CASE("bad lift and work-load tables are refused with their file and line", 
   CHECK_THROWS_WITH(parse_work_load_text("cam_angle_deg,load\n0,1\n10,1\n", "w.csv"),
                     "w.csv:1: expected a header line 'cam_angle_deg,work_load_N', got 'cam_angle_deg,load'");
 }
+
+TEST_CASE("parabolic and simple harmonic tables round off their acceleration steps", "[table]") {
+  // Their closed forms step in acceleration (dwell ends; parabolic also
+  // mid-stroke); a smooth fit of a rounded table cannot step, so it rounds
+  // each step over a few spacings and the criteria the steps drive differ
+  // (docs/lift-tables.md gives the numbers).
+  for (const char* law : {"parabolic", "simple_harmonic"}) {
+    Case closed;
+    apply_assignment(closed, std::string("program.motion=") + law);
+    const CamProgram exact(closed.model.program);
+    Case table = closed;
+    table.model.program.table = std::make_shared<const LiftTable>(tabulate(exact, 0.5, 1e-6));
+    table.model.program.motion = "table";
+    table.model.program.segments_given = true;
+    const CamProgram fitted(table.model.program);
+    INFO(law);
+    CHECK_FALSE(exact.acceleration_discontinuities().empty());
+    CHECK(fitted.acceleration_discontinuities().empty());
+    // Just after the first step (30 deg) the closed form is at its full
+    // acceleration, the fit still on its way up.
+    const double theta = 30.25 * kPi / 180.0;
+    CHECK(fitted.at(theta).d2s < 0.9 * exact.at(theta).d2s);
+    const SimulationResult a = simulate_case(closed), b = simulate_case(table);
+    WARN(law << ": rise max " << *a.criteria.contact_force_rise_max_N << " -> " << *b.criteria.contact_force_rise_max_N
+             << " N, upper dwell max " << *a.criteria.contact_force_upper_dwell_max_N << " -> "
+             << *b.criteria.contact_force_upper_dwell_max_N << " N, return min " << *a.criteria.contact_force_return_min_N
+             << " -> " << *b.criteria.contact_force_return_min_N << " N, torque rise max " << *a.criteria.cam_torque_rise_max_N_m
+             << " -> " << *b.criteria.cam_torque_rise_max_N_m << " N m, RMS deviation " << a.criteria.rms_deviation_m_per_s2
+             << " -> " << b.criteria.rms_deviation_m_per_s2 << " m/s^2");
+  }
+}
