@@ -94,7 +94,11 @@ class CamFollowerSystem {
   void rhs(double t, std::span<const double> x, std::span<double> dxdt) const;
 
   // Static equilibrium with the steady shaft twist theta_c = -C_b w / K_sf
-  // and theta_c' = w, at t = 0 (docs/model.md section 8).
+  // and theta_c' = w, at t = 0 (docs/model.md section 8), under the work load at that
+  // cam angle: F_w pushes the follower onto the cam and the chain
+  // (follower, contact, camshaft in series, K_eq) shares it with the return
+  // spring, so the contact carries dF = F_w K_eq / (K_eq + K_rs) more and
+  // y3 = -dF / K_eq (the spring's masses in its static shape).
   std::vector<double> initial_state() const;
 
   SystemSample sample(double t, std::span<const double> x) const;
@@ -148,6 +152,11 @@ class CamFollowerSystem {
   void values_with(double t, std::span<const double> x, const PositionTerms& contact,
                    std::span<double> g) const;
 
+  // F_w at cam angle theta [N], positive opposing the lift (parameters.h).
+  double work_load_N(double theta_rad) const {
+    return constant_load_ ? params_.follower.work_load_N : variable_work_load_N(theta_rad);
+  }
+
   const CamFollowerParameters& parameters() const { return params_; }
   const DerivedProperties& derived() const { return derived_; }
   const CamProgram& program() const { return *program_; }
@@ -178,7 +187,11 @@ class CamFollowerSystem {
   // g of values() from the contact at x.
   void event_values(const ContactState& c, std::span<const double> x, std::span<double> g) const;
 
+  double variable_work_load_N(double theta_rad) const;
+
   CamFollowerParameters params_;
+  bool constant_load_ = true;            // F_w = follower.work_load_N everywhere
+  std::vector<double> segment_load_N_;   // F_w's constant on each segment
   std::shared_ptr<const CamProgram> program_;
   std::shared_ptr<const LiftProfile> lift_;
   bool ideal_lift_;             // lift_ is program_: call it without the virtual dispatch
