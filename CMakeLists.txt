@@ -102,6 +102,7 @@ add_library(coscad_validation
   validation/benchmark_compare.cc
   validation/precision_study.cc
   validation/liftoff_study.cc
+  validation/manufactured_solution.cc
 )
 target_link_libraries(coscad_validation PUBLIC coscad_engine PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(coscad_validation PRIVATE

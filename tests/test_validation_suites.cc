@@ -60,7 +60,8 @@ TEST_CASE("solvers suite: cross-solver agreement and convergence orders and the 
   const Count n = run_suite("solvers");
   // 7 motions x 2 solvers x 10 criteria, plus Parabolic's lift-off and
   // re-contact angles for both; 3 convergence checks; 14 step-table checks.
-  CHECK(n.total == 7 * 2 * 10 + 4 + 3 + 14 + 2);  // + the analytic lift-off (RK45, CVODE)
+  // + the analytic lift-off (RK45, CVODE) + the manufactured solution (9).
+  CHECK(n.total == 7 * 2 * 10 + 4 + 3 + 14 + 2 + 9);
   CHECK(n.passed == n.total);
 }
 

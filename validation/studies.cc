@@ -1,6 +1,7 @@
 #include "validation/studies.h"
 
 #include "validation/liftoff_study.h"
+#include "validation/manufactured_solution.h"
 #include "validation/precision_study.h"
 
 #include <algorithm>
@@ -49,16 +50,6 @@ double max_difference(const std::vector<double>& a, const std::vector<double>& b
   return m;
 }
 
-// Least-squares slope of log(y) against log(x).
-double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  const double n = static_cast<double>(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const double lx = std::log(x[i]), ly = std::log(y[i]);
-    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
-  }
-  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
-}
 
 // The contact forces and torques compared between step sizes.
 std::vector<double> headline(const Criteria& c) {
@@ -88,6 +79,16 @@ double crossing_frequency(const std::vector<double>& t, const std::vector<double
 }
 
 }  // namespace
+
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double n = static_cast<double>(x.size());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double lx = std::log(x[i]), ly = std::log(y[i]);
+    sx += lx, sy += ly, sxx += lx * lx, sxy += lx * ly;
+  }
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
 
 nlohmann::json solvers_study(const Case& c) {
   return {{"rk4", simulation_to_json(simulate_case(with(c, {"solver.method=rk4", "solver.step_deg=0.025", "solver.output_step_deg=0.1"})))},
@@ -341,7 +342,8 @@ nlohmann::json run_study(const std::string& name, const Case& c, std::size_t sam
   if (name == "step_table") return step_table_study(c);
   if (name == "ringing") return ringing_study(c);
   if (name == "surge_pairs") return surge_pairs_study(c, samples);
-  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs",
+  if (name == "manufactured") return manufactured_study(c);
+  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured",
                     "'" + name + "'");
 }
 

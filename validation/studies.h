@@ -23,6 +23,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json_fwd.hpp>
 
@@ -30,6 +31,9 @@
 #include "engine/montecarlo.h"
 
 namespace coscad {
+
+// Least-squares slope of log(y) against log(x) (error against step or tolerance).
+double log_log_slope(const std::vector<double>& x, const std::vector<double>& y);
 
 nlohmann::json solvers_study(const Case& c);
 nlohmann::json convergence_study(const Case& c);
