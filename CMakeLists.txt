@@ -103,6 +103,7 @@ add_library(coscad_validation
   validation/precision_study.cc
   validation/liftoff_study.cc
   validation/manufactured_solution.cc
+  validation/closed_forms.cc
 )
 target_link_libraries(coscad_validation PUBLIC coscad_engine PRIVATE tomlplusplus::tomlplusplus)
 target_compile_definitions(coscad_validation PRIVATE

@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
   CLI::App* study = app.add_subcommand("study", "numerical studies and the validation's own (see README)");
   study->add_option("name", study_opts.name,
                     "solvers | convergence | step_table | ringing | jump_speed | precision | ratings | liftoff | "
-                    "surge_pairs | manufactured")
+                    "surge_pairs | manufactured | rigid_jump | residual_vibration | spring_modes")
       ->required();
   study->add_option("--samples", study_opts.samples, "realisations for ratings and surge_pairs (default 100)")
       ->check(CLI::Range(1, 10000000));

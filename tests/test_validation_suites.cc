@@ -52,8 +52,12 @@ TEST_CASE("thesis suite: the deterministic tables within their stated tolerances
 
 TEST_CASE("analytic suite: closed forms and A.12 against the eigensolver and the ringing", "[validation][analytic]") {
   const Count n = run_suite("analytic");
-  CHECK(n.total == 7 + 3 + 4 + 2);
-  CHECK(n.explained <= 1);  // the thesis's observed torsional 4710 rad/s (explained in ringing.toml)
+  // + the rigid-limit jump speeds (5), the residual vibrations (2) and the
+  // spring modes beside the continuous spring's (3, shown, never counted).
+  CHECK(n.total == 7 + 3 + 4 + 2 + 5 + 2 + 3);
+  // The thesis's observed torsional 4710 rad/s (explained in ringing.toml)
+  // and the three spring modes of spring_modes.toml.
+  CHECK(n.explained <= 1 + 3);
 }
 
 TEST_CASE("solvers suite: cross-solver agreement and convergence orders and the step table", "[validation][solvers]") {

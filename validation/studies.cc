@@ -1,5 +1,6 @@
 #include "validation/studies.h"
 
+#include "validation/closed_forms.h"
 #include "validation/liftoff_study.h"
 #include "validation/manufactured_solution.h"
 #include "validation/precision_study.h"
@@ -343,7 +344,10 @@ nlohmann::json run_study(const std::string& name, const Case& c, std::size_t sam
   if (name == "ringing") return ringing_study(c);
   if (name == "surge_pairs") return surge_pairs_study(c, samples);
   if (name == "manufactured") return manufactured_study(c);
-  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured",
+  if (name == "rigid_jump") return rigid_jump_study(c);
+  if (name == "residual_vibration") return residual_vibration_study(c);
+  if (name == "spring_modes") return spring_modes_study(c);
+  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured rigid_jump residual_vibration spring_modes",
                     "'" + name + "'");
 }
 
