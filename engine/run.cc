@@ -94,6 +94,8 @@ class Recorder {
     last_good_.assign(x.begin(), x.end());
   }
 
+  const std::vector<double>& last_good() const { return last_good_; }
+
   void event(double t, std::span<const double> x, std::size_t k, int direction) {
     ++r_.events_located;
     if (t < t_first_) return;
@@ -143,7 +145,15 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
     }
     ++index;
   };
-  r.stats = Rk4Integrator{}.integrate(system, x, 0.0, dt, steps, observer);
+  try {
+    r.stats = Rk4Integrator{}.integrate(system, x, 0.0, dt, steps, observer);
+  } catch (const InputError& e) {
+    // The observer sees only step ends: a stage state that overflowed
+    // within a step reaches the model first (a lift-error spline refuses a
+    // non-finite cam angle). That is the run diverging, not bad input.
+    throw SolverFailure("solver rk4: a stage state is not finite (" + std::string(e.what()) +
+                        "); last good state " + state_text(rec.last_good()));
+  }
 }
 
 }  // namespace

@@ -30,10 +30,17 @@ coscad_add_test(test_smoothing_spline test_smoothing_spline.cc)
 coscad_add_test(test_lift_error test_lift_error.cc)
 coscad_add_test(test_manufactured_solution test_manufactured_solution.cc)
 coscad_add_test(test_closed_forms test_closed_forms.cc)
+coscad_add_test(test_random_cases test_random_cases.cc)
+# The hidden [.long] draws of the property test: label long, outside the default run.
+add_test(NAME random_cases_long COMMAND test_random_cases "[.long]")
+set_tests_properties(random_cases_long PROPERTIES LABELS "long")
 coscad_add_test(test_inspection_file test_inspection_file.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.
+add_test(NAME cli_solver_failure COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_solver_failure_work
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_solver_failure.cmake)
 add_test(NAME cli_bad_input COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work
   -DDATA=${PROJECT_SOURCE_DIR}/tests/data
