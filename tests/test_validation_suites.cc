@@ -52,15 +52,20 @@ TEST_CASE("thesis suite: the deterministic tables within their stated tolerances
 
 TEST_CASE("analytic suite: closed forms and A.12 against the eigensolver and the ringing", "[validation][analytic]") {
   const Count n = run_suite("analytic");
-  CHECK(n.total == 7 + 3 + 4 + 2);
-  CHECK(n.explained <= 1);  // the thesis's observed torsional 4710 rad/s (explained in ringing.toml)
+  // + the rigid-limit jump speeds (5), the residual vibrations (2) and the
+  // spring modes beside the continuous spring's (3, shown, never counted).
+  CHECK(n.total == 7 + 3 + 4 + 2 + 5 + 2 + 3);
+  // The thesis's observed torsional 4710 rad/s (explained in ringing.toml)
+  // and the three spring modes of spring_modes.toml.
+  CHECK(n.explained <= 1 + 3);
 }
 
 TEST_CASE("solvers suite: cross-solver agreement and convergence orders and the step table", "[validation][solvers]") {
   const Count n = run_suite("solvers");
   // 7 motions x 2 solvers x 10 criteria, plus Parabolic's lift-off and
   // re-contact angles for both; 3 convergence checks; 14 step-table checks.
-  CHECK(n.total == 7 * 2 * 10 + 4 + 3 + 14 + 2);  // + the analytic lift-off (RK45, CVODE)
+  // + the analytic lift-off (RK45, CVODE) + the manufactured solution (9).
+  CHECK(n.total == 7 * 2 * 10 + 4 + 3 + 14 + 2 + 9);
   CHECK(n.passed == n.total);
 }
 
