@@ -1,5 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
-project(coscad VERSION 0.1.0 LANGUAGES CXX)
+# The version, in this one place: the CLI, the JSON-writing verbs, the CMake
+# package (coscadConfigVersion.cmake), the .deb and the Python module take it.
+project(coscad VERSION 0.2.0 LANGUAGES CXX)
 
 # coscad: reference implementation of the COSCAD cam-follower dynamics model.
 # One library target per folder (house style); the CLI lands at build/bin.
@@ -12,11 +14,20 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+include(GNUInstallDirs)
+# The static libraries also go into the Python module (a shared object).
+# -fno-semantic-interposition keeps GCC inlining across functions as it does
+# for an executable (-fPIE), so the CLI's code is what it was.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
+endif()
 
 option(COSCAD_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(COSCAD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(COSCAD_WITH_MPI "Distribute Monte Carlo realisations over MPI ranks (OpenMPI)" OFF)
 option(COSCAD_FUZZ "Build the libFuzzer targets of fuzz/ (Clang; fuzz/README.md)" OFF)
+option(COSCAD_BUILD_PYTHON "Build the Python module (python/) when Python 3 and pybind11 are found" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
@@ -58,13 +69,17 @@ add_library(coscad_reference
   reference/lift_error.cc
   reference/rigid_kinematics.cc
 )
-target_include_directories(coscad_reference PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed headers keep their folder: #include "engine/run.h" from
+# PREFIX/include/coscad.
+set(COSCAD_INCLUDES $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/coscad>)
+target_include_directories(coscad_reference PUBLIC ${COSCAD_INCLUDES})
 target_link_libraries(coscad_reference PUBLIC Eigen3::Eigen)
 
 # solvers/: integrators over the system interface (RK4 and RK45 are header
 # templates; CVODE is compiled here so SUNDIALS headers stay in one file).
 add_library(coscad_solvers solvers/cvode_integrator.cc)
-target_include_directories(coscad_solvers PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(coscad_solvers PUBLIC ${COSCAD_INCLUDES})
 target_link_libraries(coscad_solvers PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial
   SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
 
@@ -82,12 +97,17 @@ add_library(coscad_engine
   engine/distributed.cc
   engine/process_memory.cc
   engine/sweep.cc
+  engine/resources.cc
+  engine/api.cc
 )
 find_package(Threads REQUIRED)
-target_compile_definitions(coscad_engine PRIVATE COSCAD_INSTRUCTION_SET="${COSCAD_ISA_RESOLVED}")
+target_compile_definitions(coscad_engine PRIVATE COSCAD_INSTRUCTION_SET="${COSCAD_ISA_RESOLVED}"
+  COSCAD_VERSION_STRING="${PROJECT_VERSION}"
+  COSCAD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  COSCAD_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/coscad")
 target_link_libraries(coscad_engine
   PUBLIC coscad_reference coscad_solvers nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE tomlplusplus::tomlplusplus)
+  PRIVATE tomlplusplus::tomlplusplus ${CMAKE_DL_LIBS})
 if(COSCAD_WITH_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)
   target_link_libraries(coscad_engine PUBLIC MPI::MPI_CXX)
@@ -102,10 +122,9 @@ add_library(coscad_validation
   validation/benchmark_compare.cc
   validation/precision_study.cc
   validation/liftoff_study.cc
+  validation/summary.cc
 )
 target_link_libraries(coscad_validation PUBLIC coscad_engine PRIVATE tomlplusplus::tomlplusplus)
-target_compile_definitions(coscad_validation PRIVATE
-  COSCAD_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 # reports/: turns validation results into Markdown and HTML.
 add_library(coscad_reports reports/report.cc)
@@ -116,6 +135,11 @@ target_link_libraries(coscad PRIVATE coscad_engine coscad_validation coscad_repo
   CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
 target_compile_definitions(coscad PRIVATE COSCAD_VERSION="${PROJECT_VERSION}"
   COSCAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+if(COSCAD_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
+include(cmake/install.cmake)
 
 if(COSCAD_BUILD_TESTS)
   enable_testing()

@@ -12,6 +12,7 @@
 #include "engine/case_keys.h"
 #include "engine/json_results.h"
 #include "engine/output_file.h"
+#include "engine/resources.h"
 #include "engine/run.h"
 #include "engine/trace_csv.h"
 #include "reference/input_error.h"
@@ -90,7 +91,7 @@ std::vector<ReportFigure> make_report_figures(const std::string& data_dir, const
   }
   write_output(report_dir + "/traces/index.json", index.dump(2) + "\n");
   const std::string log = report_dir + "/traces/make_figures.log";
-  const std::string command = "python3 '" + std::string(COSCAD_SOURCE_DIR) + "/reports/make_figures.py' '" +
+  const std::string command = "python3 '" + report_script(data_dir) + "' '" +
                               report_dir + "' > '" + log + "' 2>&1";
   if (std::system(command.c_str()) != 0) {
     std::ifstream in(log);

@@ -77,7 +77,11 @@ std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarl
 }
 
 nlohmann::json run_montecarlo(const Case& base, const MonteCarloOptions& o) {
-  const std::vector<CriteriaSample> results = montecarlo_samples(base, o);
+  return montecarlo_to_json(base, o, montecarlo_samples(base, o));
+}
+
+nlohmann::json montecarlo_to_json(const Case& base, const MonteCarloOptions& o,
+                                  const std::vector<CriteriaSample>& results) {
   // Names present in every realisation (a criterion omitted for lack of a
   // segment is omitted in all of them).
   nlohmann::json criteria = nlohmann::json::object();

@@ -35,6 +35,11 @@ nlohmann::json run_montecarlo(const Case& base, const MonteCarloOptions& options
 using CriteriaSample = std::map<std::string, double>;
 std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarloOptions& options);
 
+// run_montecarlo's JSON from realisations already run (the Python module
+// returns both).
+nlohmann::json montecarlo_to_json(const Case& base, const MonteCarloOptions& options,
+                                  const std::vector<CriteriaSample>& samples);
+
 // Values of one criterion over the realisations that have it, in index order.
 std::vector<double> criterion_values(const std::vector<CriteriaSample>& samples, const std::string& name);
 

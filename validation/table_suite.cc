@@ -1,5 +1,7 @@
 #include "validation/table_suite.h"
 
+#include "engine/resources.h"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -384,7 +386,7 @@ void run_table(const TableSpec& spec, ResultCache& cache, TableResult& out) {
 
 }  // namespace
 
-std::string default_data_dir() { return COSCAD_DATA_DIR; }
+std::string default_data_dir() { return data_dir(); }
 
 std::vector<TableResult> run_table_suites(const std::string& data_dir,
                                           const std::vector<std::string>& suites,

@@ -29,7 +29,8 @@ std::vector<TableResult> run_table_suites(const std::string& data_dir,
                                           const std::vector<std::string>& suites,
                                           const std::function<void(const std::string&)>& progress);
 
-// The data folder compiled in (the source tree's data/).
+// The data folder: engine/resources.h data_dir() (installed share/coscad,
+// the source tree's data/, or COSCAD_DATA_DIR).
 std::string default_data_dir();
 
 }  // namespace coscad
