@@ -7,7 +7,8 @@
    solver.wall_time_repeats_s: simulate_case alone, no process start, no
    output). Medians of N runs each.
 2. GIL release: four basic RK45 runs on one thread, then on two threads
-   (two runs each); the ratio is the speed-up threads get on two cores.
+   (two runs each); the ratio is the speed-up threads get on two free
+   cores. And a pure-Python thread counting while a run goes on.
 
 Usage: PYTHONPATH=build/python python3 bench/python_module.py [build/bin/coscad] [N]
 """
@@ -55,3 +56,26 @@ for t in threads:
     t.join()
 two = time.perf_counter() - start
 print(f"four basic RK45 runs: one thread {one:.3f} s, two threads {two:.3f} s, speed-up {one / two:.2f}x")
+
+# The GIL is free during a run: a pure-Python thread keeps counting while
+# the main thread simulates (it would stand still if the GIL were held).
+stop = False
+count = [0]
+
+
+def spin():
+    while not stop:
+        count[0] += 1
+
+
+spinner = threading.Thread(target=spin)
+spinner.start()
+time.sleep(0.05)
+before = count[0]
+start = time.perf_counter()
+coscad.simulate(sets=sets)
+elapsed = time.perf_counter() - start
+during = count[0] - before
+stop = True
+spinner.join()
+print(f"a Python thread counted {during} times during one {elapsed * 1e3:.0f} ms RK45 run (GIL released)")

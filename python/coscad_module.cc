@@ -18,6 +18,7 @@
 #include "engine/json_results.h"
 #include "engine/jump_speed.h"
 #include "engine/montecarlo.h"
+#include "engine/process_memory.h"
 #include "engine/resources.h"
 #include "engine/run.h"
 #include "engine/sweep.h"
@@ -78,10 +79,11 @@ json from_python(const py::handle& o, const std::string& at) {
                             "a Python " + std::string(py::str(o.get_type().attr("__name__"))));
 }
 
-py::array_t<double> to_array(const std::vector<double>& v) {
-  py::array_t<double> a(static_cast<py::ssize_t>(v.size()));
-  std::copy(v.begin(), v.end(), a.mutable_data());
-  return a;
+// The vector's buffer itself becomes the array's (no copy); the array owns it.
+py::array_t<double> to_array(std::vector<double>&& v) {
+  auto* owned = new std::vector<double>(std::move(v));
+  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(), free_when_done);
 }
 
 coscad::Case make_case(const std::string& path, const py::object& object, const std::vector<std::string>& sets) {
@@ -106,10 +108,21 @@ py::tuple simulate(const std::string& path, const py::object& object, const std:
     j = coscad::simulation_to_json(r, true);
     t = coscad::trace_columns(r);
   }
+  // The text column as codes into its few distinct names (__init__.py makes
+  // the array of str with one NumPy take: a tenth of the time of 3600 str).
+  std::vector<std::string> kinds;
+  py::array_t<std::uint8_t> codes(static_cast<py::ssize_t>(t.segment.size()));
+  std::uint8_t* code = codes.mutable_data();
+  for (std::size_t k = 0; k < t.segment.size(); ++k) {
+    std::size_t i = 0;
+    while (i < kinds.size() && kinds[i] != t.segment[k]) ++i;
+    if (i == kinds.size()) kinds.push_back(t.segment[k]);
+    code[k] = static_cast<std::uint8_t>(i);
+  }
   py::dict trace;
   for (std::size_t k = 0; k < t.names.size(); ++k) {
-    if (k == coscad::TraceColumns::segment_column) trace[py::str(t.names[k])] = py::array(py::cast(t.segment));
-    else trace[py::str(t.names[k])] = to_array(t.values[k]);
+    if (k == coscad::TraceColumns::segment_column) trace[py::str(t.names[k])] = py::make_tuple(py::cast(kinds), codes);
+    else trace[py::str(t.names[k])] = to_array(std::move(t.values[k]));
   }
   return py::make_tuple(to_python(j), trace);
 }
@@ -200,6 +213,11 @@ PYBIND11_MODULE(_coscad, m) {
     }
   });
   m.attr("__version__") = coscad::version();
+  // The CLI's memory policy (engine/process_memory.h): freed buffers stay
+  // with the process, so a second run (and NumPy's result arrays) takes no
+  // first-touch page faults. Process-wide, as in the CLI; results do not
+  // depend on it.
+  coscad::keep_freed_memory();
   m.def("simulate", &simulate);
   m.def("theory", &theory);
   m.def("montecarlo", &montecarlo);

@@ -59,16 +59,19 @@ add_test(NAME report_browser COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.cmake)
 
 # Install, then build and run examples/downstream against the installed
-# package (a few seconds: one cycle, one small program to compile).
-add_test(NAME install_downstream COMMAND ${CMAKE_COMMAND}
-  -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_downstream
-  -DPYTHON=${COSCAD_PYTHON_EXECUTABLE}
-  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_downstream.cmake)
+# package (a few seconds: one cycle, one small program to compile). Not in
+# sanitizer builds: a program built outside them cannot link their objects.
+if(NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  add_test(NAME install_downstream COMMAND ${CMAKE_COMMAND}
+    -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install_downstream
+    -DPYTHON=${COSCAD_PYTHON_EXECUTABLE}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install_downstream.cmake)
+endif()
 
 # The .deb: build with CPack, unpack with dpkg-deb -x, run the validation's
 # analytic suite from the unpacked tree.
 find_program(COSCAD_DPKG_DEB dpkg-deb)
-if(COSCAD_DPKG_DEB)
+if(COSCAD_DPKG_DEB AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
   add_test(NAME debian_package COMMAND ${CMAKE_COMMAND}
     -DBUILD=${PROJECT_BINARY_DIR} -DVERSION=${PROJECT_VERSION} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/debian_package
     -DPYTHON=${COSCAD_PYTHON_EXECUTABLE}

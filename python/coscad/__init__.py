@@ -12,10 +12,14 @@ strings, booleans, lists of numbers), applied in that order.
 Bad input raises :class:`InputError` (a ``ValueError``) with the CLI's
 message; a failed integration raises :class:`SolverError` (a
 ``RuntimeError``) naming the time, cam angle and state. Runs release the
-GIL, so Python threads run cases in parallel.
+GIL, so Python threads run cases in parallel. Importing the module sets
+the CLI's memory policy for the process (glibc keeps freed memory for the
+next run instead of returning it to the kernel; engine/process_memory.h).
 """
 
 import os as _os
+
+import numpy as _numpy
 
 from . import _coscad
 from ._coscad import InputError, SolverError
@@ -71,6 +75,8 @@ class Simulation:
     """
 
     def __init__(self, document, trace):
+        kinds, codes = trace["segment"]
+        trace["segment"] = _numpy.array(kinds)[codes] if kinds else _numpy.array([], dtype=str)
         self.json = document
         self.trace = trace
         self.criteria = document["criteria"]
