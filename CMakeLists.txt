@@ -98,6 +98,7 @@ endif()
 add_library(coscad_validation
   validation/check.cc
   validation/table_suite.cc
+  validation/joint_suite.cc
   validation/studies.cc
   validation/benchmark_compare.cc
   validation/precision_study.cc

@@ -92,7 +92,7 @@ int run_montecarlo_command(const MonteCarloCliOptions& o) {
   const Case c = load_case(o.common);
   const bool root = distribution().rank == 0;  // an MPI run reports once
   const bool terminal = root && ::isatty(STDERR_FILENO) != 0;
-  MonteCarloOptions mo{o.samples, o.seed, o.threads, {}};
+  MonteCarloOptions mo{o.samples, o.seed, o.threads, {}, false};
   if (terminal) {
     mo.progress = [](std::size_t done, std::size_t total) {
       fmt::print(stderr, "\rrealisations {}/{}{}", done, total, done == total ? "\n" : "");

@@ -25,6 +25,7 @@ struct ValidateOptions {
   std::string report_dir;
   std::string json;
   std::string data_dir;
+  std::size_t samples = 0;  // joint suite: realisations per family (0: the family's)
 };
 
 int run_theory(const CommonOptions& o);

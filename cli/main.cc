@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
   validate->add_option("--report", validate_opts.report_dir, "write the report (HTML and Markdown) to DIR");
   validate->add_option("--json", validate_opts.json, "write the check results as JSON to FILE or -");
   validate->add_flag("--no-timing", validate_opts.no_timing, "leave wall times out of the JSON and the report");
+  validate->add_option("--samples", validate_opts.samples,
+                       "realisations per family of the joint suite (default: the family's, 200)")
+      ->check(CLI::Range(2, 100000));
   validate->add_option("--data", validate_opts.data_dir, "validation data folder (default: the source tree's data/)");
 
   try {

@@ -28,10 +28,18 @@ Case case_from(const std::vector<std::string>& settings) {
   return c;
 }
 
+// Runs the case and writes its trace; the index entry for make_figures.py.
+nlohmann::json cam_angle_figure(const std::string& report_dir, const FigureRequest& f) {
+  const SimulationResult r = simulate_case(case_from(f.settings));
+  write_output(report_dir + "/traces/" + f.name + ".csv", trace_csv(r));
+  return {{"name", f.name}, {"title", f.title}, {"kind", f.kind}, {"csv", "traces/" + f.name + ".csv"},
+          {"cycle", r.resolved.cycles}};
+}
+
 }  // namespace
 
 std::vector<ReportFigure> make_report_figures(const std::string& data_dir, const std::string& report_dir,
-                                              std::string& problem) {
+                                              std::string& problem, const std::vector<FigureRequest>& extra) {
   const std::string spec = data_dir + "/report/figures.toml";
   toml::table t;
   try {
@@ -80,13 +88,16 @@ std::vector<ReportFigure> make_report_figures(const std::string& data_dir, const
         index.push_back({{"name", name}, {"title", title}, {"kind", kind},
                          {"x_label", f["x_label"].value_or(std::string())}, {"x", xs}, {"series", series}});
       } else {
-        const SimulationResult r = simulate_case(case_from(settings));
-        write_output(report_dir + "/traces/" + name + ".csv", trace_csv(r));
-        index.push_back({{"name", name}, {"title", title}, {"kind", kind}, {"csv", "traces/" + name + ".csv"},
-                         {"cycle", r.resolved.cycles}});
+        index.push_back(cam_angle_figure(report_dir, {name, title, kind, settings}));
       }
       figures.push_back({name, title, "figures/" + name + ".png"});
     }
+  }
+  for (const FigureRequest& f : extra) {
+    nlohmann::json entry = cam_angle_figure(report_dir, f);
+    entry["size"] = "small";
+    index.push_back(entry);
+    figures.push_back({f.name, f.title, "figures/" + f.name + ".png", true});
   }
   write_output(report_dir + "/traces/index.json", index.dump(2) + "\n");
   const std::string log = report_dir + "/traces/make_figures.log";

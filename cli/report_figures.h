@@ -11,9 +11,16 @@
 
 namespace coscad::cli {
 
+// A cam-angle figure beyond those of figures.toml (the joint suite's best
+// realisations): drawn small.
+struct FigureRequest {
+  std::string name, title, kind;
+  std::vector<std::string> settings;
+};
+
 // The figures drawn; if drawing failed (no python3 or matplotlib), an empty
 // list and the reason in `problem`.
 std::vector<ReportFigure> make_report_figures(const std::string& data_dir, const std::string& report_dir,
-                                              std::string& problem);
+                                              std::string& problem, const std::vector<FigureRequest>& extra = {});
 
 }  // namespace coscad::cli

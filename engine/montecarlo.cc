@@ -61,7 +61,7 @@ std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarl
       [&](std::size_t k) {
         const std::size_t i = static_cast<std::size_t>(d.rank) + k * static_cast<std::size_t>(d.size);
         Case c = base;
-        c.lift_error.spec.seed = realisation_seed(o.seed, i);
+        c.lift_error.spec.seed = o.consecutive_seeds ? o.seed + i : realisation_seed(o.seed, i);
         CriteriaSample s;
         flatten(criteria_to_json(simulate_case(c).criteria), "", s);
         // Exact round trip of the doubles through JSON text (nlohmann

@@ -1,7 +1,7 @@
 // Monte Carlo over lift-error realisations (issue 4): the thesis's numbers
 // are single random draws; the distribution over many seeds is what a
 // production batch will show. Realisation i uses the seed
-// realisation_seed(seed, i), so the result depends only on (case, samples,
+// realisation_seed(seed, i) (or seed + i, MonteCarloOptions), so the result depends only on (case, samples,
 // seed), never on the thread count; statistics are taken in index order.
 #pragma once
 
@@ -22,6 +22,10 @@ struct MonteCarloOptions {
   std::uint64_t seed = 1;
   unsigned threads = 0;  // 0: every core
   std::function<void(std::size_t done, std::size_t total)> progress;  // may be empty
+  // Realisation i takes lift_error.seed = seed + i instead of the derived
+  // realisation_seed(seed, i), so each is a case a user can run again
+  // (`--set lift_error.seed=K`); the joint suite's realisations are these.
+  bool consecutive_seeds = false;
 };
 
 // JSON {"samples", "seed", "criteria": {<simulate's names>: {"mean", "p2.5",

@@ -24,7 +24,7 @@ nlohmann::json run_sweep(const Case& base, const SweepOptions& o) {
   if (o.samples > 0) {
     // Monte Carlo parallelises over realisations; the points go one by one.
     for (std::size_t i = 0; i < cases.size(); ++i) {
-      MonteCarloOptions mo{o.samples, o.seed, o.threads, {}};
+      MonteCarloOptions mo{o.samples, o.seed, o.threads, {}, false};
       points[i] = run_montecarlo(cases[i], mo)["criteria"];
     }
   } else {

@@ -19,7 +19,8 @@ trace; "csv" is relative to DIR), or
                                  "axis": "left" | "right"}, ...]}
 
 Optional keys: "cycle" (integer; adds "CYCLE - N" at the top right, as in the
-thesis's Figs. 6.1-6.32), and for "sweep" "y_label" / "y_label_right" (axis
+thesis's Figs. 6.1-6.32), "size" ("small" draws 600 x 330 px, for the joint
+suite's best-realisation figures shown side by side), and for "sweep" "y_label" / "y_label_right" (axis
 labels; by default the labels of the series on that axis).
 
 It writes DIR/figures/NAME.png (900 x 500 px, 100 dpi) for each entry.  All
@@ -80,6 +81,8 @@ from matplotlib.ticker import MultipleLocator, ScalarFormatter  # noqa: E402
 import matplotlib.transforms as mtransforms  # noqa: E402
 
 FIG_SIZE_IN = (9.0, 5.0)
+SMALL_FIG_SIZE_IN = (6.0, 3.3)
+SIZES = {"normal": FIG_SIZE_IN, "small": SMALL_FIG_SIZE_IN}
 DPI = 100
 PNG_METADATA = {"Software": None}  # no version string, no timestamp
 
@@ -156,6 +159,9 @@ def _check_entry(index_path, i, entry, seen):
         raise InputError(index_path, f"{where}: unknown kind \"{kind}\" (expected one of {', '.join(KINDS)})")
     if "cycle" in entry and not (isinstance(entry["cycle"], int) and not isinstance(entry["cycle"], bool)):
         raise InputError(index_path, f"{where}: \"cycle\" must be an integer")
+    if "size" in entry and entry["size"] not in SIZES:
+        raise InputError(index_path, f"{where}: \"size\" must be one of {', '.join(SIZES)}, "
+                                     f"not {json.dumps(entry['size'])}")
     return where
 
 
@@ -277,7 +283,7 @@ def load_all(root):
     for i, entry in enumerate(index):
         where = _check_entry(index_path, i, entry, seen)
         job = {"name": entry["name"], "title": entry["title"], "kind": entry["kind"],
-               "cycle": entry.get("cycle")}
+               "cycle": entry.get("cycle"), "size": entry.get("size", "normal")}
         if entry["kind"] == "sweep":
             job.update(_check_sweep(index_path, where, entry))
             job["x_label"] = entry["x_label"]
@@ -294,8 +300,8 @@ def load_all(root):
 # Drawing
 
 
-def _new_figure():
-    fig = Figure(figsize=FIG_SIZE_IN, dpi=DPI, layout="constrained")
+def _new_figure(size="normal"):
+    fig = Figure(figsize=SIZES[size], dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     return fig, ax
@@ -308,9 +314,10 @@ def _plain_numbers(ax):
 
 
 def _title(ax, job):
-    ax.set_title(job["title"], loc="left", fontsize=12)
+    small = job.get("size") == "small"
+    ax.set_title(job["title"], loc="left", fontsize=9 if small else 12)
     if job.get("cycle") is not None:
-        ax.set_title(f"CYCLE - {job['cycle']}", loc="right", fontsize=10)
+        ax.set_title(f"CYCLE - {job['cycle']}", loc="right", fontsize=8 if small else 10)
 
 
 def _segment_runs(angle, segments):
@@ -364,7 +371,7 @@ def _twin(ax):
 
 
 def draw(job):
-    fig, ax = _new_figure()
+    fig, ax = _new_figure(job.get("size", "normal"))
     _plain_numbers(ax)
     _title(ax, job)
     kind = job["kind"]
@@ -563,6 +570,8 @@ def self_test(root):
          "kind": "torque_speed", "csv": "traces/cycle.csv", "cycle": 3},
         {"name": "st_lift_error", "title": "Self-test: lift error", "kind": "lift_error",
          "csv": "traces/cycle.csv"},
+        {"name": "st_small_torque_speed", "title": "Self-test: small cam torque and speed",
+         "kind": "torque_speed", "csv": "traces/cycle.csv", "cycle": 3, "size": "small"},
         {"name": "st_sweep", "title": "Self-test: peaks against cam speed", "kind": "sweep",
          "x_label": "cam speed (rpm)", "x": speeds,
          "series": [
@@ -587,8 +596,8 @@ def self_test(root):
         dims = _png_size(p)
         if dims is None:
             problems.append(f"{p}: not a PNG")
-        elif dims != (900, 500):
-            problems.append(f"{p}: {dims[0]}x{dims[1]} px, expected 900x500")
+        elif dims != ((600, 330) if "small" in os.path.basename(p) else (900, 500)):
+            problems.append(f"{p}: {dims[0]}x{dims[1]} px, expected 900x500 (600x330 small)")
         with open(p, "rb") as f:
             digests[p] = f.read()
     if len(first) != len(index):
@@ -618,6 +627,11 @@ def self_test(root):
         msg = _expect_error(root, fragment, label)
         if msg:
             problems.append(msg)
+    _write_json(index_path, [dict(one[0], csv="traces/cycle.csv", size="tiny")])
+    msg = _expect_error(root, "\"size\" must be one of", "unknown size")
+    if msg:
+        problems.append(msg)
+    _write_json(index_path, one)
     os.unlink(bad_csv)
     msg = _expect_error(root, "bad.csv: file not found", "missing CSV")
     if msg:

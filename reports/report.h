@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "validation/joint_suite.h"
 #include "validation/table_suite.h"
 
 namespace coscad {
@@ -14,6 +15,7 @@ struct ReportFigure {
   std::string name;
   std::string title;
   std::string file;  // relative to the report folder
+  bool small = false;  // drawn small (the joint suite's best realisations)
 };
 
 struct ReportMetadata {
@@ -28,7 +30,9 @@ struct ReportMetadata {
 
 // Writes DIR/report.html and DIR/report.md (creating DIR); each file is
 // written whole or not at all.
+// `joint`: the joint suite's families, each with the thesis beside its
+// best-matching realisation.
 void write_report(const std::string& dir, const std::vector<TableResult>& tables,
-                  const ReportMetadata& meta);
+                  const ReportMetadata& meta, const std::vector<JointFamilyResult>& joint = {});
 
 }  // namespace coscad

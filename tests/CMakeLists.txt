@@ -26,6 +26,7 @@ coscad_add_test(test_cvode test_cvode.cc)
 coscad_add_test(test_cam_follower_system test_cam_follower_system.cc)
 coscad_add_test(test_case_input test_case_input.cc)
 coscad_add_test(test_validation_suites test_validation_suites.cc)
+coscad_add_test(test_joint_suite test_joint_suite.cc)
 coscad_add_test(test_smoothing_spline test_smoothing_spline.cc)
 coscad_add_test(test_lift_error test_lift_error.cc)
 coscad_add_test(test_inspection_file test_inspection_file.cc)
@@ -53,6 +54,14 @@ if(COSCAD_WITH_MPI)
     -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_mpi.cmake)
   set_tests_properties(cli_mpi_montecarlo PROPERTIES LABELS "mpi")
 endif()
+add_test(NAME cli_joint_suite COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_joint -DSAMPLES=4
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_joint_suite.cmake)
+# The joint suite at the families' 200 realisations (about 60 s of CPU).
+add_test(NAME cli_joint_suite_full COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_joint_full
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_joint_suite.cmake)
+set_tests_properties(cli_joint_suite_full PROPERTIES LABELS "long")
 add_test(NAME report_browser COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_browser
   -DSOURCE=${PROJECT_SOURCE_DIR}

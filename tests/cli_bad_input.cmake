@@ -31,8 +31,12 @@ expect_failure("coscad: error: case file 'missing.toml': expected a readable TOM
   simulate missing.toml --json out.json)
 expect_failure("coscad: error: program.segment: expected segments covering 0-360 deg (last end_deg = 360), got last end_deg = 330"
   simulate "${DATA}/uncovered.toml" --json out.json --csv out.csv)
-expect_failure("coscad: error: --suite: expected one of analytic, solvers, statistical, thesis, got 'nosuch'"
+expect_failure("coscad: error: --suite: expected one of analytic, joint, solvers, statistical, thesis, got 'nosuch'"
   validate --suite nosuch --json out.json --report rep)
+expect_failure("coscad: error: --samples: expected --suite joint beside it (realisations per joint family), got --samples 20 without --suite joint"
+  validate --suite analytic --samples 20 --json out.json --report rep)
+expect_failure("--samples: Value 1 not in range 2 to 100000"
+  validate --suite joint --samples 1 --json out.json)
 # A step too coarse for the stiffest mode: warned before the run, then the
 # non-finite state stops it with the time, cam angle, index and last values.
 expect_failure("coscad: warning: solver.step_deg = 0.5 deg is a time step of"

@@ -20,6 +20,29 @@ std::string describe_tolerance(const Tolerance& t) {
   return s.empty() ? "exact" : s;
 }
 
+bool natural_less(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  auto digit = [](char c) { return c >= '0' && c <= '9'; };
+  while (i < a.size() && j < b.size()) {
+    if (digit(a[i]) && digit(b[j])) {
+      std::size_t ie = i, je = j;
+      while (ie < a.size() && digit(a[ie])) ++ie;
+      while (je < b.size() && digit(b[je])) ++je;
+      // Without leading zeros a longer run is the larger number.
+      std::string x = a.substr(i, ie - i), y = b.substr(j, je - j);
+      x.erase(0, std::min(x.find_first_not_of('0'), x.size()));
+      y.erase(0, std::min(y.find_first_not_of('0'), y.size()));
+      if (x.size() != y.size()) return x.size() < y.size();
+      if (x != y) return x < y;
+      i = ie, j = je;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
 std::string verdict(const CheckResult& c) {
   return c.passed ? "pass" : (c.explained ? "explained" : "fail");
 }
@@ -38,6 +61,9 @@ nlohmann::json checks_to_json(const std::vector<CheckResult>& checks) {
                      {"verdict", verdict(c)}};
     if (c.explained) j["explanation"] = c.explanation;
     if (c.relative_deviation) j["relative_deviation"] = *c.relative_deviation;
+    if (c.percentile) j["percentile"] = *c.percentile;
+    if (c.band_low && c.band_high) j["band"] = {{"p2.5", *c.band_low}, {"p97.5", *c.band_high}};
+    if (c.median) j["median"] = *c.median;
     a.push_back(j);
   }
   return a;

@@ -27,6 +27,10 @@ struct CheckResult {
   std::string reference;   // the reference value as text
   std::string computed;    // the computed value as text ("missing" if absent)
   std::optional<double> relative_deviation;
+  // Band checks (a thesis draw against Monte Carlo realisations): the
+  // 2.5-97.5 % band, the median and the thesis value's percentile among
+  // the realisations (ties counted half).
+  std::optional<double> percentile, band_low, band_high, median;
   Tolerance tolerance;
   bool passed = false;
   // A value outside its Monte Carlo band that the spec explains (a single
@@ -38,6 +42,10 @@ struct CheckResult {
 
 // "pass", "fail" or "explained".
 std::string verdict(const CheckResult& c);
+
+// Order of names with numbers in them, digit runs compared as numbers:
+// "table_6_2" before "table_6_10", "T6.2" before "T6.10".
+bool natural_less(const std::string& a, const std::string& b);
 
 bool within(double computed, double reference, const Tolerance& t);
 std::string describe_tolerance(const Tolerance& t);

@@ -15,57 +15,13 @@
 #include "engine/json_results.h"
 #include "engine/montecarlo.h"
 #include "validation/studies.h"
+#include "validation/table_spec.h"
 #include "validation/toml_strings.h"
 #include "engine/run.h"
 #include "reference/input_error.h"
 
 namespace coscad {
 namespace {
-
-// How a column is compared:
-//  value   |computed - thesis| within the tolerance
-//  band    the thesis value (one random draw) inside the Monte Carlo
-//          [p2.5, p97.5] band; its percentile among the realisations is shown
-//  median  the Monte Carlo median within the tolerance of the thesis value
-//  just_above  ref < computed <= ref + max(atol, rtol |ref|) (the thesis's
-//              "just above N rpm")
-//  in_band     the thesis value inside a computed {p2.5, p97.5} object
-// Outside, a check fails unless an exception of the spec explains it. An
-// exception that is no longer needed is itself a failing check: one that
-// matches no value (a misspelt row or column), or one that only explains and
-// every value it covers now passes (it would hide a later regression).
-struct ColumnCheck {
-  std::string column;
-  std::string quantity;
-  Tolerance tolerance;
-  std::string provenance;  // empty: the spec's
-  std::string kind = "value";
-};
-
-struct Exception {
-  std::vector<std::string> rows;
-  std::vector<std::string> columns;  // empty: every column
-  Tolerance tolerance;
-  std::string explanation;  // for a value outside its band
-};
-
-struct TableSpec {
-  std::string file;  // the spec's own path
-  std::string id, title, suite, command, table, provenance;
-  // A table the model cannot reproduce (its input data is not available):
-  // every check is shown, none counts as passed or failed.
-  std::string not_reproducible;
-  std::vector<std::string> settings;
-  std::size_t samples = 0;  // montecarlo only
-  std::uint64_t seed = 1;
-  std::vector<ColumnCheck> checks;
-  std::vector<Exception> exceptions;
-};
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-};
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> out;
@@ -80,7 +36,7 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
-Csv read_csv(const std::string& path) {
+Csv read_csv_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw_input_error("table '" + path + "'", "a readable CSV file", "no such readable file");
   Csv csv;
@@ -104,8 +60,7 @@ Csv read_csv(const std::string& path) {
 }
 
 std::string text(const toml::table& t, const char* key, const std::string& file) {
-  if (auto v = t[key].value<std::string>()) return *v;
-  throw_input_error(file + ": " + key, "a text value", "nothing");
+  return required_text(t, key, file);
 }
 
 Tolerance read_tolerance(const toml::table& t, const std::string& file, bool reason_required = true) {
@@ -117,15 +72,9 @@ Tolerance read_tolerance(const toml::table& t, const std::string& file, bool rea
 }
 
 
-TableSpec read_spec(const std::filesystem::path& path) {
+TableSpec read_spec_file(const std::filesystem::path& path) {
   const std::string file = path.string();
-  toml::table t;
-  try {
-    t = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw InputError(file + ":" + std::to_string(e.source().begin.line) +
-                     ": expected valid TOML, got a syntax error: " + std::string(e.description()));
-  }
+  const toml::table t = parse_spec_file(file);
   TableSpec s;
   s.file = std::filesystem::path(file).filename().string();
   s.id = text(t, "id", file);
@@ -282,6 +231,8 @@ void compare_with_realisations(const std::string& kind, const std::vector<Criter
   const auto below = std::lower_bound(v.begin(), v.end(), ref) - v.begin();
   const auto not_above = std::upper_bound(v.begin(), v.end(), ref) - v.begin();
   const double rank = 100.0 * (0.5 * static_cast<double>(below + not_above)) / static_cast<double>(v.size());
+  c.percentile = rank;
+  c.median = median;
   if (kind == "median") {
     c.computed = "p50 " + format_value(median);
     c.relative_deviation = (median - ref) / std::abs(ref);
@@ -291,30 +242,22 @@ void compare_with_realisations(const std::string& kind, const std::vector<Criter
     std::snprintf(text, sizeof text, "at p%.1f of [%s, %s] (p50 %s, n=%zu)", rank, format_value(lo).c_str(),
                   format_value(hi).c_str(), format_value(median).c_str(), v.size());
     c.computed = text;
+    c.band_low = lo;
+    c.band_high = hi;
     c.passed = ref >= lo && ref <= hi;
   }
 }
 
 void run_table(const TableSpec& spec, ResultCache& cache, TableResult& out) {
-  const Csv csv = read_csv(spec.table);
-  auto column_index = [&](const std::string& name) -> std::size_t {
-    const auto it = std::find(csv.header.begin(), csv.header.end(), name);
-    if (it == csv.header.end()) {
-      throw_input_error(spec.table, "a column named '" + name + "'", "no such column");
-    }
-    return static_cast<std::size_t>(it - csv.header.begin());
-  };
-  const std::size_t row_col = column_index("row");
-  const std::size_t label_col = column_index("label");
+  const Csv csv = read_csv_file(spec.table);
+  const std::size_t row_col = column_index(spec, csv, "row");
+  const std::size_t label_col = column_index(spec, csv, "label");
   std::vector<std::size_t> matched(spec.exceptions.size(), 0), needed(spec.exceptions.size(), 0);
   for (const std::vector<std::string>& row : csv.rows) {
-    std::vector<std::string> settings = spec.settings;
-    for (std::size_t i = 0; i < csv.header.size(); ++i) {
-      if (csv.header[i].rfind("set:", 0) == 0) settings.push_back(csv.header[i].substr(4) + "=" + row[i]);
-    }
+    const std::vector<std::string> settings = row_settings(spec, csv, row);
     const CachedResult& cached = cache.get(spec, settings);
     for (const ColumnCheck& check : spec.checks) {
-      const std::string& ref_text = row[column_index(check.column)];
+      const std::string& ref_text = row[column_index(spec, csv, check.column)];
       if (ref_text.empty()) continue;  // the thesis gives no value here
       CheckResult c;
       c.id = spec.id + "." + row[row_col] + "." + check.column;
@@ -384,6 +327,23 @@ void run_table(const TableSpec& spec, ResultCache& cache, TableResult& out) {
 
 }  // namespace
 
+TableSpec read_spec(const std::filesystem::path& path) { return read_spec_file(path); }
+Csv read_csv(const std::string& path) { return read_csv_file(path); }
+
+std::vector<std::string> row_settings(const TableSpec& spec, const Csv& csv, const std::vector<std::string>& row) {
+  std::vector<std::string> settings = spec.settings;
+  for (std::size_t i = 0; i < csv.header.size(); ++i) {
+    if (csv.header[i].rfind("set:", 0) == 0) settings.push_back(csv.header[i].substr(4) + "=" + row[i]);
+  }
+  return settings;
+}
+
+std::size_t column_index(const TableSpec& spec, const Csv& csv, const std::string& name) {
+  const auto it = std::find(csv.header.begin(), csv.header.end(), name);
+  if (it == csv.header.end()) throw_input_error(spec.table, "a column named '" + name + "'", "no such column");
+  return static_cast<std::size_t>(it - csv.header.begin());
+}
+
 std::string default_data_dir() { return COSCAD_DATA_DIR; }
 
 std::vector<TableResult> run_table_suites(const std::string& data_dir,
@@ -397,15 +357,21 @@ std::vector<TableResult> run_table_suites(const std::string& data_dir,
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() == ".toml") files.push_back(entry.path());
   }
-  std::sort(files.begin(), files.end());
+  // Numeric order: Table 6.2 before Table 6.10 in the rows and the report.
+  std::sort(files.begin(), files.end(), [](const std::filesystem::path& a, const std::filesystem::path& b) {
+    return natural_less(a.filename().string(), b.filename().string());
+  });
   std::vector<TableSpec> specs;
   std::vector<std::string> known;
   for (const auto& file : files) {
-    specs.push_back(read_spec(file));
+    specs.push_back(read_spec_file(file));
     if (std::find(known.begin(), known.end(), specs.back().suite) == known.end()) {
       known.push_back(specs.back().suite);
     }
   }
+  // The joint suite (validation/joint_suite.h) is run by its own function;
+  // it is named here so that an unknown suite's message lists it.
+  if (std::filesystem::is_directory(dir / "joint")) known.push_back("joint");
   std::sort(known.begin(), known.end());
   for (const std::string& s : suites) {
     if (std::find(known.begin(), known.end(), s) == known.end()) {
