@@ -37,7 +37,9 @@ std::string git_commit() {
 constexpr const char* kRunNotes =
     "Solver settings: each check's case is the basic data plus the settings of its spec (data/validation); "
     "Monte Carlo tables use seed 1 (realisation i takes a seed derived from it), 100 or 200 realisations "
-    "as the spec says; figures with lift error use the case seed 1.";
+    "as the spec says; figures with lift error use the case seed 1. The joint suite runs each family's cases over "
+    "realisations with lift_error.seed 1 to N (200 unless --samples says otherwise), and draws its best "
+    "realisation's figures with that realisation's seed.";
 
 // Rows of one table; each explanation is printed once, under the table,
 // and its rows refer to it by number.

@@ -315,9 +315,9 @@ def _plain_numbers(ax):
 
 def _title(ax, job):
     small = job.get("size") == "small"
-    ax.set_title(job["title"], loc="left", fontsize=9 if small else 12)
-    if job.get("cycle") is not None:
-        ax.set_title(f"CYCLE - {job['cycle']}", loc="right", fontsize=8 if small else 10)
+    ax.set_title(job["title"], loc="left", fontsize=8 if small else 12)
+    if job.get("cycle") is not None and not small:  # a small figure's title says it all
+        ax.set_title(f"CYCLE - {job['cycle']}", loc="right", fontsize=10)
 
 
 def _segment_runs(angle, segments):
@@ -334,10 +334,10 @@ def _segment_runs(angle, segments):
     return runs
 
 
-def _cam_axes(ax, data):
+def _cam_axes(ax, data, small=False):
     """Cam-angle x axis, light grid and shaded segments; return legend patches."""
     ax.set_xlim(0.0, 360.0)
-    ax.xaxis.set_major_locator(MultipleLocator(30))
+    ax.xaxis.set_major_locator(MultipleLocator(60 if small else 30))
     ax.xaxis.set_minor_locator(MultipleLocator(10))
     ax.set_xlabel("cam angle (deg)")
     ax.grid(True, which="major", color="#d0d0d0", linewidth=0.6)
@@ -356,17 +356,26 @@ def _cam_axes(ax, data):
                   edgecolor="none", label=s) for s in seen]
 
 
-def _legend(ax, handles):
+def _legend(ax, handles, small=False):
     """One-row legend under the plot, so it never hides a curve."""
-    leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.11),
-                    ncol=min(len(handles), 6), fontsize=9, frameon=False,
-                    handlelength=2.5, columnspacing=1.5)
+    leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.14 if small else -0.11),
+                    ncol=min(len(handles), 6), fontsize=7 if small else 9, frameon=False,
+                    handlelength=1.5 if small else 2.5, columnspacing=0.8 if small else 1.5)
     leg.set_zorder(10)
 
 
-def _twin(ax):
+def _small_text(ax):
+    """Axis labels and tick labels of a small figure."""
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.label.set_size(8)
+    ax.tick_params(labelsize=7)
+
+
+def _twin(ax, small=False):
     ax2 = ax.twinx()
     _plain_numbers(ax2)
+    if small:
+        _small_text(ax2)
     return ax2
 
 
@@ -380,37 +389,44 @@ def draw(job):
         return fig
     d = job["data"]
     a = d["cam_angle_deg"]
-    bands = _cam_axes(ax, d)
+    small = job.get("size") == "small"
+    if small:
+        _small_text(ax)
+    bands = _cam_axes(ax, d, small)
+
+    def legend(target, handles):
+        _legend(target, handles, small)
+
     if kind == "acceleration":
         h1, = ax.plot(a, d["follower_accel_m_per_s2"], "-", color=PRIMARY, linewidth=1.2,
                       label="follower acceleration")
         h2, = ax.plot(a, d["theoretical_accel_m_per_s2"], "--", color=SECONDARY, linewidth=1.2,
                       label="theoretical acceleration")
         ax.set_ylabel("acceleration (m/s\u00b2)")
-        _legend(ax, [h1, h2] + bands)
+        legend(ax, [h1, h2] + bands)
     elif kind == "contact_force":
         h1, = ax.plot(a, d["contact_force_N"], "-", color=PRIMARY, linewidth=1.2,
                       label="contact force")
         ax.set_ylabel("contact force (N)", color=PRIMARY)
-        ax2 = _twin(ax)
+        ax2 = _twin(ax, small)
         h2, = ax2.plot(a, d["pressure_angle_deg"], "--", color=SECONDARY, linewidth=1.2,
                        label="pressure angle")
         ax2.set_ylabel("pressure angle (deg)", color=SECONDARY)
-        _legend(ax2, [h1, h2] + bands)
+        legend(ax2, [h1, h2] + bands)
     elif kind == "torque_speed":
         rpm = d["cam_speed_rad_per_s"] * 60.0 / (2.0 * math.pi)
         h1, = ax.plot(a, d["cam_torque_N_m"], "-", color=PRIMARY, linewidth=1.2,
                       label="cam torque")
         ax.set_ylabel("cam torque (N m)", color=PRIMARY)
-        ax2 = _twin(ax)
+        ax2 = _twin(ax, small)
         h2, = ax2.plot(a, rpm, "--", color=SECONDARY, linewidth=1.2, label="cam speed")
         ax2.set_ylabel("cam speed (rpm)", color=SECONDARY)
-        _legend(ax2, [h1, h2] + bands)
+        legend(ax2, [h1, h2] + bands)
     elif kind == "lift_error":
         h1, = ax.plot(a, d["lift_error_m"] * 1000.0, "-", color=PRIMARY, linewidth=1.2,
                       label="lift error")
         ax.set_ylabel("lift error (mm)")
-        _legend(ax, [h1] + bands)
+        legend(ax, [h1] + bands)
     return fig
 
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
+#include <utility>
 
 #include "engine/output_file.h"
 #include "reference/input_error.h"
@@ -161,11 +162,13 @@ bool is_family_figure(const ReportFigure& f, const std::vector<JointFamilyResult
   return false;
 }
 
-std::vector<const ReportFigure*> family_figures(const JointFamilyResult& j, const ReportMetadata& m) {
-  std::vector<const ReportFigure*> out;
+// A family's drawn figures, each with the thesis's description of its own.
+std::vector<std::pair<const ReportFigure*, std::string>> family_figures(const JointFamilyResult& j,
+                                                                         const ReportMetadata& m) {
+  std::vector<std::pair<const ReportFigure*, std::string>> out;
   for (const JointFigureRequest& g : j.figures) {
     for (const ReportFigure& f : m.figures) {
-      if (f.name == g.name) out.push_back(&f);
+      if (f.name == g.name) out.emplace_back(&f, g.thesis.empty() ? "" : "Thesis: " + g.thesis);
     }
   }
   return out;
@@ -187,7 +190,10 @@ std::string markdown_joint(const std::vector<JointFamilyResult>& joint, const Re
     o << "### " << j.id << " " << j.title << "\n\n"
       << "Spec: `data/validation/" << j.spec_file << "`. " << j.why << "\n\n"
       << "**" << (j.check.passed ? "pass" : "FAIL") << "**: " << j.check.computed << ".\n\n";
-    for (const ReportFigure* f : family_figures(j, m)) o << "![" << f->title << "](" << f->file << ")\n\n";
+    for (const auto& [f, thesis] : family_figures(j, m)) {
+      o << "![" << f->title << "](" << f->file << ")\n\n" << f->title << (thesis.empty() ? "" : ". " + thesis)
+        << "\n\n";
+    }
     o << "| value | quantity | thesis | best realisation | deviation | same value printed in |\n"
       << "|---|---|---|---|---|---|\n";
     for (const JointValue& v : j.values) {
@@ -208,9 +214,10 @@ std::string html_joint(const std::vector<JointFamilyResult>& joint, const Report
       << "<p>Spec: <code>data/validation/" << html_escape(j.spec_file) << "</code>. " << html_escape(j.why)
       << "</p>\n<p class=\"" << (j.check.passed ? "pass" : "fail") << "\"><strong>"
       << (j.check.passed ? "pass" : "FAIL") << "</strong>: " << html_escape(j.check.computed) << ".</p>\n";
-    for (const ReportFigure* f : family_figures(j, m)) {
+    for (const auto& [f, thesis] : family_figures(j, m)) {
       o << "<figure class=\"small\"><img src=\"" << html_escape(f->file) << "\" alt=\"" << html_escape(f->title)
-        << "\" width=\"600\"><figcaption>" << html_escape(f->title) << "</figcaption></figure>\n";
+        << "\" width=\"600\"><figcaption>" << html_escape(f->title)
+        << (thesis.empty() ? "" : "<br><em>" + html_escape(thesis) + "</em>") << "</figcaption></figure>\n";
     }
     o << "<table><tr><th>value</th><th>quantity</th><th>thesis</th><th>best realisation</th><th>deviation</th>"
       << "<th>same value printed in</th></tr>\n";
@@ -288,7 +295,7 @@ std::string html(const std::vector<TableResult>& tables, const std::vector<Joint
     << "table{border-collapse:collapse;margin-bottom:1em;font-size:90%}"
     << "td,th{border:1px solid #bbb;padding:3px 6px}th{background:#eee}"
     << "td.num{text-align:right}.fail{background:#fdd}.pass{background:#dfd}.explained{background:#ffd}"
-    << "ol.notes,ul.notes{font-size:90%;margin-top:0}figure.small{display:inline-block;margin:0 1em 1em 0}"
+    << "ol.notes,ul.notes{font-size:90%;margin-top:0}figure.small{display:inline-block;vertical-align:top;width:600px;margin:0 1em 1em 0;font-size:90%}"
     << "</style></head><body>\n<h1>" << html_escape(m.title) << "</h1>\n"
     << "<p>coscad " << html_escape(m.version)
     << (m.wall_time_s >= 0 ? "; wall time " + format_number(m.wall_time_s) + " s" : "")

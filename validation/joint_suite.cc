@@ -61,7 +61,8 @@ FamilySpec read_family(const std::filesystem::path& path) {
     for (const toml::node& n : *figures) {
       const toml::table& g = *n.as_table();
       f.figures.push_back({required_text(g, "name", file), required_text(g, "title", file),
-                           required_text(g, "kind", file), toml_strings(g["set"])});
+                           required_text(g, "kind", file), toml_strings(g["set"]),
+                           g["thesis"].value_or(std::string())});
     }
   }
   return f;

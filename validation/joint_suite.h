@@ -47,6 +47,7 @@ struct JointValue {
 struct JointFigureRequest {
   std::string name, title, kind;
   std::vector<std::string> settings;  // with the best realisation's seed
+  std::string thesis;                 // the thesis's description of its own figure, shown beside
 };
 
 struct JointFamilyResult {
