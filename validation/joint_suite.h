@@ -12,7 +12,9 @@
 //    the distances of each realisation to its nearest other one (leave one
 //    out). The check passes when the thesis's percentile in that
 //    distribution is below 95: the thesis is then as close to one of our
-//    draws as our draws are to each other.
+//    draws as our draws are to each other. (The thesis has N candidates,
+//    a realisation N - 1: one candidate in 200 more, a slight advantage
+//    for the thesis that the test accepts.)
 // The distance between a set of values x and a reference set r is
 //   D(x, r) = sum over the family's values of min(|x_v - r_v| / |r_v|, 1)^2
 // (a value equal to its reference counts 0; any other against a reference
