@@ -19,7 +19,8 @@ trace; "csv" is relative to DIR), or
                                  "axis": "left" | "right"}, ...]}
 
 Optional keys: "cycle" (integer; adds "CYCLE - N" at the top right, as in the
-thesis's Figs. 6.1-6.32), and for "sweep" "y_label" / "y_label_right" (axis
+thesis's Figs. 6.1-6.32), "size" ("small" draws 600 x 330 px, for the joint
+suite's best-realisation figures shown side by side), and for "sweep" "y_label" / "y_label_right" (axis
 labels; by default the labels of the series on that axis).
 
 It writes DIR/figures/NAME.png (900 x 500 px, 100 dpi) for each entry.  All
@@ -80,6 +81,8 @@ from matplotlib.ticker import MultipleLocator, ScalarFormatter  # noqa: E402
 import matplotlib.transforms as mtransforms  # noqa: E402
 
 FIG_SIZE_IN = (9.0, 5.0)
+SMALL_FIG_SIZE_IN = (6.0, 3.3)
+SIZES = {"normal": FIG_SIZE_IN, "small": SMALL_FIG_SIZE_IN}
 DPI = 100
 PNG_METADATA = {"Software": None}  # no version string, no timestamp
 
@@ -156,6 +159,9 @@ def _check_entry(index_path, i, entry, seen):
         raise InputError(index_path, f"{where}: unknown kind \"{kind}\" (expected one of {', '.join(KINDS)})")
     if "cycle" in entry and not (isinstance(entry["cycle"], int) and not isinstance(entry["cycle"], bool)):
         raise InputError(index_path, f"{where}: \"cycle\" must be an integer")
+    if "size" in entry and entry["size"] not in SIZES:
+        raise InputError(index_path, f"{where}: \"size\" must be one of {', '.join(SIZES)}, "
+                                     f"not {json.dumps(entry['size'])}")
     return where
 
 
@@ -277,7 +283,7 @@ def load_all(root):
     for i, entry in enumerate(index):
         where = _check_entry(index_path, i, entry, seen)
         job = {"name": entry["name"], "title": entry["title"], "kind": entry["kind"],
-               "cycle": entry.get("cycle")}
+               "cycle": entry.get("cycle"), "size": entry.get("size", "normal")}
         if entry["kind"] == "sweep":
             job.update(_check_sweep(index_path, where, entry))
             job["x_label"] = entry["x_label"]
@@ -294,8 +300,8 @@ def load_all(root):
 # Drawing
 
 
-def _new_figure():
-    fig = Figure(figsize=FIG_SIZE_IN, dpi=DPI, layout="constrained")
+def _new_figure(size="normal"):
+    fig = Figure(figsize=SIZES[size], dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     return fig, ax
@@ -308,8 +314,9 @@ def _plain_numbers(ax):
 
 
 def _title(ax, job):
-    ax.set_title(job["title"], loc="left", fontsize=12)
-    if job.get("cycle") is not None:
+    small = job.get("size") == "small"
+    ax.set_title(job["title"], loc="left", fontsize=8 if small else 12)
+    if job.get("cycle") is not None and not small:  # a small figure's title says it all
         ax.set_title(f"CYCLE - {job['cycle']}", loc="right", fontsize=10)
 
 
@@ -327,10 +334,10 @@ def _segment_runs(angle, segments):
     return runs
 
 
-def _cam_axes(ax, data):
+def _cam_axes(ax, data, small=False):
     """Cam-angle x axis, light grid and shaded segments; return legend patches."""
     ax.set_xlim(0.0, 360.0)
-    ax.xaxis.set_major_locator(MultipleLocator(30))
+    ax.xaxis.set_major_locator(MultipleLocator(60 if small else 30))
     ax.xaxis.set_minor_locator(MultipleLocator(10))
     ax.set_xlabel("cam angle (deg)")
     ax.grid(True, which="major", color="#d0d0d0", linewidth=0.6)
@@ -349,22 +356,31 @@ def _cam_axes(ax, data):
                   edgecolor="none", label=s) for s in seen]
 
 
-def _legend(ax, handles):
+def _legend(ax, handles, small=False):
     """One-row legend under the plot, so it never hides a curve."""
-    leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.11),
-                    ncol=min(len(handles), 6), fontsize=9, frameon=False,
-                    handlelength=2.5, columnspacing=1.5)
+    leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.14 if small else -0.11),
+                    ncol=min(len(handles), 6), fontsize=7 if small else 9, frameon=False,
+                    handlelength=1.5 if small else 2.5, columnspacing=0.8 if small else 1.5)
     leg.set_zorder(10)
 
 
-def _twin(ax):
+def _small_text(ax):
+    """Axis labels and tick labels of a small figure."""
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.label.set_size(8)
+    ax.tick_params(labelsize=7)
+
+
+def _twin(ax, small=False):
     ax2 = ax.twinx()
     _plain_numbers(ax2)
+    if small:
+        _small_text(ax2)
     return ax2
 
 
 def draw(job):
-    fig, ax = _new_figure()
+    fig, ax = _new_figure(job.get("size", "normal"))
     _plain_numbers(ax)
     _title(ax, job)
     kind = job["kind"]
@@ -373,37 +389,44 @@ def draw(job):
         return fig
     d = job["data"]
     a = d["cam_angle_deg"]
-    bands = _cam_axes(ax, d)
+    small = job.get("size") == "small"
+    if small:
+        _small_text(ax)
+    bands = _cam_axes(ax, d, small)
+
+    def legend(target, handles):
+        _legend(target, handles, small)
+
     if kind == "acceleration":
         h1, = ax.plot(a, d["follower_accel_m_per_s2"], "-", color=PRIMARY, linewidth=1.2,
                       label="follower acceleration")
         h2, = ax.plot(a, d["theoretical_accel_m_per_s2"], "--", color=SECONDARY, linewidth=1.2,
                       label="theoretical acceleration")
         ax.set_ylabel("acceleration (m/s\u00b2)")
-        _legend(ax, [h1, h2] + bands)
+        legend(ax, [h1, h2] + bands)
     elif kind == "contact_force":
         h1, = ax.plot(a, d["contact_force_N"], "-", color=PRIMARY, linewidth=1.2,
                       label="contact force")
         ax.set_ylabel("contact force (N)", color=PRIMARY)
-        ax2 = _twin(ax)
+        ax2 = _twin(ax, small)
         h2, = ax2.plot(a, d["pressure_angle_deg"], "--", color=SECONDARY, linewidth=1.2,
                        label="pressure angle")
         ax2.set_ylabel("pressure angle (deg)", color=SECONDARY)
-        _legend(ax2, [h1, h2] + bands)
+        legend(ax2, [h1, h2] + bands)
     elif kind == "torque_speed":
         rpm = d["cam_speed_rad_per_s"] * 60.0 / (2.0 * math.pi)
         h1, = ax.plot(a, d["cam_torque_N_m"], "-", color=PRIMARY, linewidth=1.2,
                       label="cam torque")
         ax.set_ylabel("cam torque (N m)", color=PRIMARY)
-        ax2 = _twin(ax)
+        ax2 = _twin(ax, small)
         h2, = ax2.plot(a, rpm, "--", color=SECONDARY, linewidth=1.2, label="cam speed")
         ax2.set_ylabel("cam speed (rpm)", color=SECONDARY)
-        _legend(ax2, [h1, h2] + bands)
+        legend(ax2, [h1, h2] + bands)
     elif kind == "lift_error":
         h1, = ax.plot(a, d["lift_error_m"] * 1000.0, "-", color=PRIMARY, linewidth=1.2,
                       label="lift error")
         ax.set_ylabel("lift error (mm)")
-        _legend(ax, [h1] + bands)
+        legend(ax, [h1] + bands)
     return fig
 
 
@@ -563,6 +586,8 @@ def self_test(root):
          "kind": "torque_speed", "csv": "traces/cycle.csv", "cycle": 3},
         {"name": "st_lift_error", "title": "Self-test: lift error", "kind": "lift_error",
          "csv": "traces/cycle.csv"},
+        {"name": "st_small_torque_speed", "title": "Self-test: small cam torque and speed",
+         "kind": "torque_speed", "csv": "traces/cycle.csv", "cycle": 3, "size": "small"},
         {"name": "st_sweep", "title": "Self-test: peaks against cam speed", "kind": "sweep",
          "x_label": "cam speed (rpm)", "x": speeds,
          "series": [
@@ -587,8 +612,8 @@ def self_test(root):
         dims = _png_size(p)
         if dims is None:
             problems.append(f"{p}: not a PNG")
-        elif dims != (900, 500):
-            problems.append(f"{p}: {dims[0]}x{dims[1]} px, expected 900x500")
+        elif dims != ((600, 330) if "small" in os.path.basename(p) else (900, 500)):
+            problems.append(f"{p}: {dims[0]}x{dims[1]} px, expected 900x500 (600x330 small)")
         with open(p, "rb") as f:
             digests[p] = f.read()
     if len(first) != len(index):
@@ -618,6 +643,11 @@ def self_test(root):
         msg = _expect_error(root, fragment, label)
         if msg:
             problems.append(msg)
+    _write_json(index_path, [dict(one[0], csv="traces/cycle.csv", size="tiny")])
+    msg = _expect_error(root, "\"size\" must be one of", "unknown size")
+    if msg:
+        problems.append(msg)
+    _write_json(index_path, one)
     os.unlink(bad_csv)
     msg = _expect_error(root, "bad.csv: file not found", "missing CSV")
     if msg:
