@@ -152,7 +152,7 @@ class CamFollowerSystem {
   void values_with(double t, std::span<const double> x, const PositionTerms& contact,
                    std::span<double> g) const;
 
-  // F_w at cam angle theta [N], positive opposing the lift (parameters.h).
+  // F_w at cam angle theta [N], positive opposing the lift (docs/model.md section 7.3).
   double work_load_N(double theta_rad) const {
     return constant_load_ ? params_.follower.work_load_N : variable_work_load_N(theta_rad);
   }

@@ -2,7 +2,7 @@
 // smooth program: the table is fitted by the Reinsch smoothing spline
 // (smoothing_spline.h), periodic over 360 degrees for a whole cam, natural
 // over one segment otherwise, and the fitted curve is the lift with its
-// derivatives (docs/lift-tables.md says how to choose the smoothing).
+// derivatives (docs/model.md section 5.4; docs/lift-tables.md: the smoothing).
 //
 // Smoothing. Each tabulated lift carries the error of its rounding: a value
 // rounded to a quantum q is off by a uniform error of standard deviation

@@ -88,8 +88,8 @@ class SmoothingSpline {
   static SmoothingSpline fit(std::span<const double> x, std::span<const double> y,
                              std::span<const double> dy, double sm);
 
-  // The periodic variant: knots x_0 < ... < x_{n-1} < x_0 + period, S and
-  // its first two derivatives continuous across the wrap (no natural end
+  // The periodic variant (docs/model.md section 5.4): x_0 < ... < x_{n-1} <
+  // x_0 + period, S, S', S'' continuous across the wrap (no natural end
   // conditions), at least 6 points; x is reduced into [x_0, x_0 + period)
   // by at(). knots() then has n + 1 entries, the last x_0 + period, and the
   // coefficients' entry n repeats entry 0.
