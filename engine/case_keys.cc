@@ -550,4 +550,11 @@ std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& 
   return v;
 }
 
+bool is_integer_case_key(const std::string& key) {
+  for (const KeyDef& d : registry()) {
+    if (d.key == key) return d.type == Type::integer;
+  }
+  return false;
+}
+
 }  // namespace coscad

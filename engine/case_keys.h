@@ -51,4 +51,8 @@ void validate_case(const Case& c);
 // Resolved scalar values in document order, for the JSON echo of a case.
 std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& c);
 
+// True for a key whose values are integers (cycles, lift_error.seed,
+// lift_error.column): the JSON echo writes them as integers.
+bool is_integer_case_key(const std::string& key);
+
 }  // namespace coscad

@@ -1,6 +1,7 @@
 #include "engine/json_results.h"
 
 #include <array>
+#include <cstdint>
 
 #include <nlohmann/json.hpp>
 
@@ -29,11 +30,18 @@ void put(nlohmann::json& j, const char* name, const std::optional<T>& v) {
 nlohmann::json case_to_json(const Case& c) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [key, value] : resolved_case_values(c)) {
+    // An unused text or list (no inspection file, no user coefficients) is
+    // left out rather than written as an empty placeholder, so the echo is a
+    // case file that runs as it is; integers are written as integers.
+    if (const auto* s = std::get_if<std::string>(&value); s && s->empty()) continue;
+    if (const auto* l = std::get_if<std::vector<double>>(&value); l && l->empty()) continue;
+    const nlohmann::json jv = is_integer_case_key(key) ? nlohmann::json(static_cast<std::int64_t>(std::get<double>(value)))
+                                                       : value_to_json(value);
     j[nlohmann::json::json_pointer("/" + [&key = key] {
       std::string p = key;
       for (char& ch : p) if (ch == '.') ch = '/';
       return p;
-    }())] = value_to_json(value);
+    }())] = jv;
   }
   nlohmann::json segments = nlohmann::json::array();
   for (const SegmentSpec& s : c.model.program.segments) {

@@ -29,6 +29,8 @@ coscad_add_test(test_validation_suites test_validation_suites.cc)
 coscad_add_test(test_smoothing_spline test_smoothing_spline.cc)
 coscad_add_test(test_lift_error test_lift_error.cc)
 coscad_add_test(test_inspection_file test_inspection_file.cc)
+coscad_add_test(test_benchmark_kit test_benchmark_kit.cc)
+target_link_libraries(test_benchmark_kit PRIVATE tomlplusplus::tomlplusplus)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.

@@ -3,7 +3,7 @@
 # force scaled by 1.05) fails, naming the case and the quantity.
 file(REMOVE_RECURSE "${WORK}")
 foreach(method rk45 cvode)
-  execute_process(COMMAND ${CMAKE_COMMAND} -E env COSCAD=${COSCAD} bash "${SOURCE}/scripts/write-tool-results" "${WORK}/${method}" --set solver.method=${method}
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env COSCAD=${COSCAD} bash "${SOURCE}/scripts/write-tool-results" "${WORK}/${method}" --set solver.method=${method} --set solver.rtol=1e-8 --set solver.atol=1e-12
     RESULT_VARIABLE rc)
   if(NOT rc EQUAL 0)
     message(FATAL_ERROR "writing ${method} results failed")
