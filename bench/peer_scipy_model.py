@@ -65,8 +65,10 @@ def make_program(p):
     segs = []
     start = 0.0
     level = 0.0
-    for kind, end_deg in p["segments"]:
-        h = kind * p["lift_m"]
+    for seg in p["segments"]:
+        kind, end_deg = seg[0], seg[1]
+        # An optional third entry is the segment's own lift (R-R-R programs).
+        h = kind * (seg[2] if len(seg) > 2 else p["lift_m"])
         segs.append((kind, start * DEG, end_deg * DEG, level, h))
         level += h
         start = end_deg
@@ -294,18 +296,21 @@ def criteria(samples, segs, omega):
         jump[k] = jump.get(k, False) or s["fv"] <= 0.0
     out["rms_deviation"] = math.sqrt(sum_sq / len(samples))
     out["speed_variation_pct"] = 100.0 * speed_dev / omega
+    def extreme(f, values):
+        # None where the program has no such samples (no upper dwell).
+        return f(values) if values else None
     for k in kinds.values():
-        out["peak_deviation_" + k] = max(abs(max(acc[k]) - max(ath[k])),
-                                         abs(min(acc[k]) - min(ath[k])))
-    out["contact_force_rise_max"] = max(fpos["rise"])
-    out["contact_force_rise_min"] = min(fneg["rise"])
-    out["contact_force_upper_dwell_max"] = max(dwell)
-    out["contact_force_return_max"] = max(fpos["return"])
-    out["contact_force_return_min"] = min(fneg["return"])
-    out["cam_torque_rise_max"] = max(tq["rise"])
-    out["cam_torque_return_min"] = min(tq["return"])
-    out["jump_rise"] = jump["rise"]
-    out["jump_return"] = jump["return"]
+        out["peak_deviation_" + k] = (max(abs(max(acc[k]) - max(ath[k])), abs(min(acc[k]) - min(ath[k])))
+                                      if acc[k] else None)
+    out["contact_force_rise_max"] = extreme(max, fpos["rise"])
+    out["contact_force_rise_min"] = extreme(min, fneg["rise"])
+    out["contact_force_upper_dwell_max"] = extreme(max, dwell)
+    out["contact_force_return_max"] = extreme(max, fpos["return"])
+    out["contact_force_return_min"] = extreme(min, fneg["return"])
+    out["cam_torque_rise_max"] = extreme(max, tq["rise"])
+    out["cam_torque_return_min"] = extreme(min, tq["return"])
+    out["jump_rise"] = jump.get("rise")
+    out["jump_return"] = jump.get("return")
     return out
 
 
@@ -339,6 +344,7 @@ def simulate(model, rtol, atol, cycles=3):
     return dict(
         wall_time_s=elapsed, nfev=int(sol.nfev), t=sol.t.tolist(),
         contact_force_N=[s["fc"] for s in samples],
+        cam_torque_N_m=[s["torque"] for s in samples],
         follower_accel_m_per_s2=[s["y3_acc"] for s in samples],
         criteria=crit,
         derived=dict(cam_mass_kg=d["cam_mass"], cam_inertia_kg_m2=d["cam_inertia"],

@@ -36,6 +36,7 @@ struct CompareOptions {
   std::string benchmark_dir;
   std::string report_dir;
   std::string json;
+  bool require_all = false;
 };
 int run_compare(const CompareOptions& o);
 int run_keys();

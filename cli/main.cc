@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
   compare->add_option("--benchmark", cmp_opts.benchmark_dir, "benchmark kit folder (default: the source tree's data/benchmark)");
   compare->add_option("--report", cmp_opts.report_dir, "write the report (HTML and Markdown) to DIR");
   compare->add_option("--json", cmp_opts.json, "write the check results as JSON to FILE or -");
+  compare->add_flag("--require-all", cmp_opts.require_all, "fail the cases that are not submitted");
   coscad::cli::SweepCliOptions sw_opts;
   CLI::App* sweep = app.add_subcommand("sweep", "criteria over the values of one case key (sensitivity studies)");
   sweep->add_option("values", sw_opts.assignment, "KEY=V1,V2,... (for example speed_rpm=1500,1700,1900)")->required();

@@ -3,6 +3,7 @@
 // check and the closing "N passed, N failed" line, optionally write JSON
 // and the report. Exit 0 only when nothing failed.
 #include <chrono>
+#include <fstream>
 #include <cstdio>
 #include <unistd.h>
 
@@ -37,7 +38,8 @@ constexpr const char* kRunNotes =
     "as the spec says; figures with lift error use the case seed 1.";
 
 int print_and_report(const std::vector<TableResult>& tables, const std::string& json, const std::string& report_dir,
-                     ReportMetadata meta, std::chrono::steady_clock::time_point start, bool timing) {
+                     ReportMetadata meta, std::chrono::steady_clock::time_point start, bool timing,
+                     const std::string& before_totals = "") {
   // Rows go to stdout unless stdout carries the JSON.
   std::FILE* rows = json == "-" ? stderr : stdout;
   std::size_t passed = 0, failed = 0, explained = 0;
@@ -71,6 +73,7 @@ int print_and_report(const std::vector<TableResult>& tables, const std::string& 
     write_report(report_dir, tables, meta);
     fmt::print(rows, "\nreport written to {}/report.html and {}/report.md\n", report_dir, report_dir);
   }
+  if (!before_totals.empty()) fmt::print(rows, "\n{}", before_totals);
   // Explained values (a thesis figure not reproduced, with the reason in
   // its spec) are neither passes nor failures.
   if (explained) fmt::print(rows, "\n{} passed, {} failed, {} skipped\n", passed, failed, explained);
@@ -96,13 +99,81 @@ int run_validate(const ValidateOptions& o) {
   return print_and_report(tables, o.json, o.report_dir, meta, start, !o.no_timing);
 }
 
+namespace {
+
+std::string optional_number(const std::optional<double>& v, const char* format) {
+  return v ? fmt::format(fmt::runtime(format), *v) : "";
+}
+
+// The per-case summary and the accuracy-and-cost table (IFToMM benchmark
+// style: the submission beside coscad's own solvers, reference/baseline.json).
+std::vector<ReportTable> compare_tables(const BenchmarkComparison& cmp, const std::string& bench) {
+  ReportTable summary{"Summary per case",
+                      "Largest deviation: the largest |relative deviation| of a check; share of tolerance: the "
+                      "largest |difference| over the difference allowed (1 or more fails). Criteria are scored on "
+                      "the kit grid when the trace is on it, otherwise against the dense-output extrema.",
+                      {"case", "verdict", "passed", "failed", "largest deviation", "largest share of tolerance",
+                       "criteria scored on"},
+                      {}};
+  ReportTable cost{"Accuracy and cost",
+                   "Cost as submitted (CPU or wall time, steps, right-hand-side evaluations); coscad's rows are "
+                   "the kit's baseline on the machine that made the references (data/benchmark/reference/baseline.json).",
+                   {"case", "solution", "largest share of tolerance", "time s", "steps", "rhs evaluations"},
+                   {}};
+  nlohmann::json baseline;
+  if (std::ifstream in(bench + "/reference/baseline.json"); in) {
+    try {
+      baseline = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error&) {
+      baseline = nullptr;
+    }
+  }
+  for (const BenchmarkCaseSummary& s : cmp.cases) {
+    const std::string verdict = !s.submitted ? "not submitted" : s.failed ? "FAIL" : "pass";
+    summary.rows.push_back({s.name, verdict, s.submitted ? std::to_string(s.passed) : "",
+                            s.submitted ? std::to_string(s.failed) : "",
+                            s.largest_deviation ? fmt::format("{:.3g} %", 100.0 * *s.largest_deviation) : "",
+                            optional_number(s.largest_tolerance_share, "{:.3g}"), s.sampling});
+    if (s.submitted) {
+      cost.rows.push_back({s.name, "submission", optional_number(s.largest_tolerance_share, "{:.3g}"),
+                           optional_number(s.cpu_time_s, "{:.3g}"), optional_number(s.steps, "{:.0f}"),
+                           optional_number(s.rhs_evaluations, "{:.0f}")});
+    }
+    if (baseline.is_object() && baseline.contains(s.name)) {
+      for (const auto& [solution, b] : baseline[s.name].items()) {
+        auto num = [&](const char* k) -> std::optional<double> {
+          if (b.contains(k) && b[k].is_number()) return b[k].get<double>();
+          return std::nullopt;
+        };
+        cost.rows.push_back({s.name, "coscad " + solution, optional_number(num("largest_tolerance_share"), "{:.3g}"),
+                             optional_number(num("wall_time_s"), "{:.3g}"), optional_number(num("steps"), "{:.0f}"),
+                             optional_number(num("rhs_evaluations"), "{:.0f}")});
+      }
+    }
+  }
+  return {summary, cost};
+}
+
+}  // namespace
+
 int run_compare(const CompareOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const std::string bench = o.benchmark_dir.empty() ? default_data_dir() + "/benchmark" : o.benchmark_dir;
-  return print_and_report(compare_with_benchmark(bench, o.results_dir), o.json, o.report_dir,
-                          ReportMetadata{COSCAD_VERSION, 0.0, "coscad benchmark comparison: " + o.results_dir,
-                                         git_commit(), "References: data/benchmark/README.md.", {}, {}},
-                          start, true);
+  const BenchmarkComparison cmp = compare_with_benchmark(bench, o.results_dir, o.require_all);
+  ReportMetadata meta{COSCAD_VERSION, 0.0, "coscad benchmark comparison: " + o.results_dir,
+                      git_commit(), "References: data/benchmark/README.md.", {}, {}};
+  meta.intro_tables = compare_tables(cmp, bench);
+  std::string text = "case summary:\n";
+  std::size_t missing = 0;
+  for (const BenchmarkCaseSummary& s : cmp.cases) {
+    if (!s.submitted) ++missing;
+    text += fmt::format("  {:<28} {}\n", s.name,
+                        !s.submitted ? (o.require_all ? "not submitted (fails: --require-all)" : "not submitted")
+                                     : fmt::format("{} passed, {} failed, largest share of tolerance {}", s.passed,
+                                                   s.failed, optional_number(s.largest_tolerance_share, "{:.3g}")));
+  }
+  if (missing) text += fmt::format("{} of {} cases not submitted\n", missing, cmp.cases.size());
+  return print_and_report(cmp.tables, o.json, o.report_dir, meta, start, true, text);
 }
 
 }  // namespace coscad::cli

@@ -51,6 +51,19 @@ std::string markdown(const std::vector<TableResult>& tables, const ReportMetadat
     << "; solver RK4, 0.1 deg step, third cycle reported (thesis section 5.2), unless a check says otherwise.\n\n"
     << "Source commit " << m.git_commit << ". " << m.run_notes << "\n\n"
     << "**" << t.passed << " passed, " << t.failed << " failed, " << t.explained << " explained**\n\n";
+  for (const ReportTable& it : m.intro_tables) {
+    o << "## " << it.title << "\n\n" << (it.note.empty() ? "" : it.note + "\n\n") << "|";
+    for (const std::string& h : it.header) o << " " << h << " |";
+    o << "\n|";
+    for (std::size_t i = 0; i < it.header.size(); ++i) o << "---|";
+    o << "\n";
+    for (const auto& row : it.rows) {
+      o << "|";
+      for (const std::string& cell : row) o << " " << cell << " |";
+      o << "\n";
+    }
+    o << "\n";
+  }
   if (!m.figures.empty() || !m.figures_problem.empty()) {
     o << "## Figures\n\n";
     if (!m.figures_problem.empty()) o << "*" << m.figures_problem << "*\n\n";
@@ -86,7 +99,21 @@ std::string html(const std::vector<TableResult>& tables, const ReportMetadata& m
     << "; solver RK4, 0.1 deg step, third cycle reported (thesis section 5.2), unless a check says otherwise.</p>\n"
     << "<p>Source commit " << html_escape(m.git_commit) << ". " << html_escape(m.run_notes) << "</p>\n"
     << "<p><strong>" << t.passed << " passed, " << t.failed << " failed, " << t.explained
-    << " explained</strong></p>\n<ul>";
+    << " explained</strong></p>\n";
+  for (const ReportTable& it : m.intro_tables) {
+    o << "<h2>" << html_escape(it.title) << "</h2>\n";
+    if (!it.note.empty()) o << "<p>" << html_escape(it.note) << "</p>\n";
+    o << "<table><tr>";
+    for (const std::string& h : it.header) o << "<th>" << html_escape(h) << "</th>";
+    o << "</tr>\n";
+    for (const auto& row : it.rows) {
+      o << "<tr>";
+      for (const std::string& cell : row) o << "<td>" << html_escape(cell) << "</td>";
+      o << "</tr>\n";
+    }
+    o << "</table>\n";
+  }
+  o << "<ul>";
   for (const TableResult& r : tables) {
     o << "<li><a href=\"#" << html_escape(r.id) << "\">" << html_escape(r.id + " " + r.title) << "</a></li>";
   }

@@ -16,6 +16,15 @@ struct ReportFigure {
   std::string file;  // relative to the report folder
 };
 
+// A table shown at the top of the report, before the per-table sections
+// (compare's per-case summary and its accuracy-and-cost table).
+struct ReportTable {
+  std::string title;
+  std::string note;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
 struct ReportMetadata {
   std::string version;
   double wall_time_s;  // < 0: not shown
@@ -24,6 +33,7 @@ struct ReportMetadata {
   std::string run_notes;    // solver settings, seeds
   std::vector<ReportFigure> figures;
   std::string figures_problem;  // why there are none, if drawing failed
+  std::vector<ReportTable> intro_tables;
 };
 
 // Writes DIR/report.html and DIR/report.md (creating DIR); each file is

@@ -46,6 +46,17 @@ add_test(NAME cli_compare COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
   -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare.cmake)
+add_test(NAME cli_peer_submission COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_peer -DSOURCE=${PROJECT_SOURCE_DIR}
+  -DCASES=basic_cycloidal -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_peer_submission.cmake)
+# Every case the peer covers (about a minute of Python).
+add_test(NAME cli_peer_submission_all COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_peer_all -DSOURCE=${PROJECT_SOURCE_DIR}
+  -DCASES= -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_peer_submission.cmake)
+set_tests_properties(cli_peer_submission_all PROPERTIES LABELS "long")
+# The references' stated uncertainty, derived again for one case.
+add_test(NAME cli_benchmark_uncertainty COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/make-benchmark-reference
+  --coscad $<TARGET_FILE:coscad> --check basic_cycloidal)
 add_test(NAME cli_determinism COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_determinism
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_determinism.cmake)

@@ -5,7 +5,10 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -14,6 +17,7 @@
 
 #include "engine/case_file.h"
 #include "engine/json_results.h"
+#include "validation/benchmark_compare.h"
 
 using namespace coscad;
 namespace fs = std::filesystem;
@@ -69,5 +73,48 @@ TEST_CASE("benchmark kit: each case file is its resolved case") {
     }
     // The dumps compare types too: 3 and 3.0 differ.
     CHECK(written.dump(1) == resolved.dump(1));
+  }
+}
+
+namespace {
+
+// Calls f(name, uncertainty, reference value) for every number of a group.
+void each_number(const nlohmann::json& u, const nlohmann::json& ref, const std::string& prefix,
+                 const std::function<void(const std::string&, double, double)>& f) {
+  for (const auto& [k, v] : u.items()) {
+    if (v.is_object()) each_number(v, ref.at(k), prefix + k + ".", f);
+    else f(prefix + k, v.get<double>(), ref.at(k).get<double>());
+  }
+}
+
+}  // namespace
+
+TEST_CASE("benchmark kit: each tolerance is at least 10 times the reference's uncertainty") {
+  // The margin the kit README states: a submission fails by its own error,
+  // never by the reference's.
+  constexpr double kMargin = 10.0;
+  const BenchmarkTolerances& tol = benchmark_tolerances();
+  for (const fs::path& p : case_files()) {
+    const std::string name = p.stem().string();
+    std::ifstream in(fs::path(COSCAD_DATA_DIR) / "benchmark" / "reference" / (name + ".json"));
+    const nlohmann::json ref = nlohmann::json::parse(in);
+    const nlohmann::json& u = ref.at("uncertainty");
+    for (const auto& [column, d] : u.at("trace").items()) {
+      INFO(name << " trace " << column);
+      CHECK(tol.trace_rms.rtol * d.at("scale").get<double>() >= kMargin * d.at("rms").get<double>());
+      CHECK(tol.trace_max.rtol * d.at("scale").get<double>() >= kMargin * d.at("max").get<double>());
+    }
+    for (const char* group : {"criteria", "extrema"}) {
+      each_number(u.at(group), ref.at(group), "", [&](const std::string& q, double unc, double value) {
+        if (q.rfind("contact_force_N", 0) != 0 && q.rfind("cam_torque_N_m", 0) != 0 &&
+            q != "rms_deviation_m_per_s2") {
+          return;  // not scored by the kit
+        }
+        const Tolerance& t = q == "rms_deviation_m_per_s2" ? tol.rms_deviation : tol.force;
+        const double allowed = value == 0.0 ? tol.zero_force_atol_N : t.rtol * std::abs(value);
+        INFO(name << " " << group << "." << q << ": uncertainty " << unc << ", tolerance " << allowed);
+        CHECK(allowed >= kMargin * unc);
+      });
+    }
   }
 }

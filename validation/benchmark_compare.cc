@@ -24,18 +24,28 @@ struct Trace {
 
 const std::vector<std::string> kTraceColumns = {"follower_accel_m_per_s2", "contact_force_N", "cam_torque_N_m"};
 
+// A column of lengths in millimetres where the kit wants metres:
+// "follower_accel_mm_per_s2" for "follower_accel_m_per_s2".
+std::string millimetre_twin(const std::string& name) {
+  const std::size_t at = name.find("_m_");
+  return at == std::string::npos ? "" : name.substr(0, at) + "_mm_" + name.substr(at + 3);
+}
+
+std::string where(const fs::path& path, int line) { return path.string() + ":" + std::to_string(line); }
+
 // Reads the named columns (and cam_angle_deg) of a CSV with a header line
-// and optional '#' comments; throws InputError with the line on any problem.
+// and optional '#' comments; throws InputError with the file, the line and
+// the problem.
 Trace read_trace(const fs::path& path) {
   std::ifstream in(path);
-  if (!in) throw_input_error(path.string(), "a readable trace CSV", "no such readable file");
+  if (!in || !fs::is_regular_file(path)) throw_input_error(path.string(), "a readable trace CSV", "no such readable file");
   Trace t;
   std::string line;
   std::vector<std::string> header;
-  std::vector<int> wanted;  // header index per needed column, -1 for angle
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> cells;
     std::stringstream ss(line);
@@ -43,19 +53,29 @@ Trace read_trace(const fs::path& path) {
     while (std::getline(ss, cell, ',')) cells.push_back(cell);
     if (header.empty()) {
       header = cells;
-      for (const std::string& name : kTraceColumns) {
-        if (std::find(header.begin(), header.end(), name) == header.end()) {
-          throw_input_error(path.string(), "a column named " + name, "no such column");
+      std::vector<std::string> needed = kTraceColumns;
+      needed.insert(needed.begin(), "cam_angle_deg");
+      for (const std::string& name : needed) {
+        if (std::find(header.begin(), header.end(), name) != header.end()) continue;
+        const std::string mm = millimetre_twin(name);
+        if (!mm.empty() && std::find(header.begin(), header.end(), mm) != header.end()) {
+          throw_input_error(where(path, number) + ": header", "the column " + name + " in metres",
+                            "the column " + mm + " in millimetres");
         }
-      }
-      if (std::find(header.begin(), header.end(), "cam_angle_deg") == header.end()) {
-        throw_input_error(path.string(), "a column named cam_angle_deg", "no such column");
+        std::string got = "a header without it";
+        if (!cells.empty()) {
+          try {
+            (void)std::stod(cells[0]);
+            got = "numbers, no header line";
+          } catch (const std::exception&) {
+          }
+        }
+        throw_input_error(where(path, number) + ": header", "a column named " + name, got);
       }
       continue;
     }
     if (cells.size() != header.size()) {
-      throw_input_error(path.string() + ":" + std::to_string(number), std::to_string(header.size()) + " fields",
-                        std::to_string(cells.size()));
+      throw_input_error(where(path, number), std::to_string(header.size()) + " fields", std::to_string(cells.size()));
     }
     for (std::size_t i = 0; i < header.size(); ++i) {
       const bool is_angle = header[i] == "cam_angle_deg";
@@ -67,17 +87,15 @@ Trace read_trace(const fs::path& path) {
         x = std::stod(cells[i], &used);
         if (used != cells[i].size()) throw std::invalid_argument("trailing");
       } catch (const std::exception&) {
-        throw_input_error(path.string() + ":" + std::to_string(number) + ": " + header[i], "a number",
-                          "'" + cells[i] + "'");
+        throw_input_error(where(path, number) + ": " + header[i], "a number", "'" + cells[i] + "'");
       }
       if (!std::isfinite(x)) {
-        throw_input_error(path.string() + ":" + std::to_string(number) + ": " + header[i], "a finite number",
-                          format_number(x));
+        throw_input_error(where(path, number) + ": " + header[i], "a finite number", format_number(x));
       }
       if (is_angle) {
         if (!t.angle.empty() && !(x > t.angle.back())) {
-          throw_input_error(path.string() + ":" + std::to_string(number) + ": cam_angle_deg",
-                            "increasing cam angles", format_number(x));
+          throw_input_error(where(path, number) + ": cam_angle_deg",
+                            "increasing cam angles (after " + format_number(t.angle.back()) + ")", format_number(x));
         }
         t.angle.push_back(x);
       } else {
@@ -85,6 +103,7 @@ Trace read_trace(const fs::path& path) {
       }
     }
   }
+  if (header.empty()) throw_input_error(path.string() + ": header", "a header line", "an empty file");
   if (t.angle.size() < 2) throw_input_error(path.string(), "at least 2 trace rows", std::to_string(t.angle.size()));
   return t;
 }
@@ -98,13 +117,13 @@ double interpolate(const std::vector<double>& x, const std::vector<double>& y, d
   return y[i] + f * (y[i + 1] - y[i]);
 }
 
-
 nlohmann::json read_json(const fs::path& path) {
   std::ifstream in(path);
-  if (!in) throw_input_error(path.string(), "a readable criteria JSON file", "no such readable file");
+  if (!in || !fs::is_regular_file(path)) {
+    throw_input_error(path.string(), "a readable criteria JSON file", "no such readable file");
+  }
   try {
-    nlohmann::json j = nlohmann::json::parse(in);
-    return j.contains("criteria") ? j["criteria"] : j;
+    return nlohmann::json::parse(in);
   } catch (const nlohmann::json::parse_error& e) {
     throw_input_error(path.string(), "valid JSON", std::string("a parse error: ") + e.what());
   }
@@ -116,17 +135,59 @@ std::string fmt(double x) {
   return b;
 }
 
-// Tolerances (data/benchmark/README.md).
-const Tolerance kTraceRms{0.005, 0.0, "trace RMS difference within 0.5 % of the reference's largest |value|"};
-const Tolerance kTraceMax{0.02, 0.0, "trace maximum difference within 2 % of the reference's largest |value|"};
-const Tolerance kForce{0.005, 0.0, "contact forces and torques within 0.5 % (the cross-solver tolerance)"};
-const Tolerance kRms{0.02, 0.0, "RMS deviation within 2 % (the cross-solver tolerance)"};
-const Tolerance kExact{0.0, 0.0, "the same verdict"};
+// Angles of the trace that the reference's cycle needs: from its first to
+// its last sample (a grid step of slack at each end).
+void check_coverage(const fs::path& path, const Trace& got, const Trace& ref) {
+  const double step = ref.angle[1] - ref.angle[0];
+  if (got.angle.front() > ref.angle.front() + step || got.angle.back() < ref.angle.back() - step) {
+    throw_input_error(path.string() + ": cam_angle_deg",
+                      "angles covering the cycle, " + format_number(ref.angle.front()) + " to " +
+                          format_number(ref.angle.back()) + " deg",
+                      format_number(got.angle.front()) + " to " + format_number(got.angle.back()) + " deg");
+  }
+}
 
-void score_case(const std::string& name, const fs::path& bench, const fs::path& results, TableResult& out) {
+// A trace a thousand times the reference (metres written as millimetres).
+void check_units(const fs::path& path, const Trace& got, const Trace& ref) {
+  const std::string column = "follower_accel_m_per_s2";
+  double g = 0.0, r = 0.0;
+  for (double v : got.columns.at(column)) g = std::max(g, std::abs(v));
+  for (double v : ref.columns.at(column)) r = std::max(r, std::abs(v));
+  if (r > 0.0 && g / r > 300.0 && g / r < 3000.0) {
+    throw_input_error(path.string() + ": " + column, "m/s^2 (largest |value| near " + fmt(r) + ")",
+                      fmt(g) + ", about 1000 times larger: millimetres where metres are expected");
+  }
+}
+
+bool on_kit_grid(const Trace& got, const Trace& ref) {
+  if (got.angle.size() != ref.angle.size()) return false;
+  for (std::size_t i = 0; i < got.angle.size(); ++i) {
+    if (std::abs(got.angle[i] - ref.angle[i]) > 1e-6) return false;
+  }
+  return true;
+}
+
+std::optional<double> number_at(const nlohmann::json& j, const std::string& dotted) {
+  const nlohmann::json* v = json_at(j, dotted);
+  if (v && v->is_number()) return v->get<double>();
+  return std::nullopt;
+}
+
+void add_check(BenchmarkCaseSummary& s, TableResult& out, const CheckResult& c, std::optional<double> share) {
+  (c.passed ? s.passed : s.failed) += 1;
+  if (c.relative_deviation) {
+    s.largest_deviation = std::max(s.largest_deviation.value_or(0.0), std::abs(*c.relative_deviation));
+  }
+  if (share) s.largest_tolerance_share = std::max(s.largest_tolerance_share.value_or(0.0), *share);
+  out.checks.push_back(c);
+}
+
+void score_case(const std::string& name, const fs::path& bench, const fs::path& results, TableResult& out,
+                BenchmarkCaseSummary& summary) {
+  const BenchmarkTolerances& tol = benchmark_tolerances();
   const Trace ref = read_trace(bench / "reference" / (name + ".csv"));
-  const nlohmann::json ref_criteria = read_json(bench / "reference" / (name + ".json"));
-  auto missing = [&](const std::string& what, const std::string& why) {
+  const nlohmann::json ref_json = read_json(bench / "reference" / (name + ".json"));
+  auto problem = [&](const std::string& what, const std::string& why) {
     CheckResult c;
     c.id = name + "." + what;
     c.suite = "benchmark";
@@ -134,63 +195,90 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
     c.provenance = "data/benchmark/reference/" + name;
     c.reference = "present";
     c.computed = why;
-    c.tolerance = kExact;
-    out.checks.push_back(c);
+    c.tolerance = tol.exact;
+    add_check(summary, out, c, std::nullopt);
   };
+  const fs::path csv = results / (name + ".csv");
   Trace got;
+  bool have_trace = false;
   try {
-    got = read_trace(results / (name + ".csv"));
+    got = read_trace(csv);
+    check_coverage(csv, got, ref);
+    check_units(csv, got, ref);
+    have_trace = true;
   } catch (const InputError& e) {
-    missing("trace", e.what());
+    problem("trace", e.what());
+  }
+  if (have_trace) {
+    for (const std::string& column : kTraceColumns) {
+      const std::vector<double>& r = ref.columns.at(column);
+      double scale = 0.0, sq = 0.0, worst = 0.0;
+      for (double v : r) scale = std::max(scale, std::abs(v));
+      for (std::size_t i = 0; i < ref.angle.size(); ++i) {
+        const double d = interpolate(got.angle, got.columns.at(column), ref.angle[i]) - r[i];
+        sq += d * d;
+        worst = std::max(worst, std::abs(d));
+      }
+      const double rms = std::sqrt(sq / static_cast<double>(ref.angle.size()));
+      for (const auto& [norm, value, t] :
+           {std::tuple{"rms", rms, tol.trace_rms}, std::tuple{"max", worst, tol.trace_max}}) {
+        CheckResult c;
+        c.id = name + ".trace." + column + "." + norm;
+        c.suite = "benchmark";
+        c.quantity = std::string(norm) + " |difference| of " + column;
+        c.provenance = "data/benchmark/reference/" + name + ".csv";
+        c.reference = "0 (scale " + fmt(scale) + ")";
+        c.computed = fmt(value);
+        c.relative_deviation = value / scale;
+        c.tolerance = t;
+        c.passed = value <= t.rtol * scale;
+        add_check(summary, out, c, value / (t.rtol * scale));
+      }
+    }
+  }
+  const fs::path json_path = results / (name + ".json");
+  nlohmann::json sub;
+  try {
+    sub = read_json(json_path);
+  } catch (const InputError& e) {
+    problem("criteria", e.what());
     return;
   }
-  for (const std::string& column : kTraceColumns) {
-    const std::vector<double>& r = ref.columns.at(column);
-    double scale = 0.0, sq = 0.0, worst = 0.0;
-    for (double v : r) scale = std::max(scale, std::abs(v));
-    for (std::size_t i = 0; i < ref.angle.size(); ++i) {
-      const double d = interpolate(got.angle, got.columns.at(column), ref.angle[i]) - r[i];
-      sq += d * d;
-      worst = std::max(worst, std::abs(d));
-    }
-    const double rms = std::sqrt(sq / static_cast<double>(ref.angle.size()));
-    for (const auto& [norm, value, tol] : {std::tuple{"rms", rms, kTraceRms}, std::tuple{"max", worst, kTraceMax}}) {
-      CheckResult c;
-      c.id = name + ".trace." + column + "." + norm;
-      c.suite = "benchmark";
-      c.quantity = std::string(norm) + " |difference| of " + column;
-      c.provenance = "data/benchmark/reference/" + name + ".csv";
-      c.reference = "0 (scale " + fmt(scale) + ")";
-      c.computed = fmt(value);
-      c.relative_deviation = value / scale;
-      c.tolerance = tol;
-      c.passed = value <= tol.rtol * scale;
-      out.checks.push_back(c);
-    }
-  }
-  nlohmann::json criteria;
-  try {
-    criteria = read_json(results / (name + ".json"));
-  } catch (const InputError& e) {
-    missing("criteria", e.what());
-    return;
-  }
+  // Cost, as the tool reports it: a "cost" object, or coscad's "solver".
+  const nlohmann::json& cost = sub.contains("cost") ? sub["cost"] : sub.contains("solver") ? sub["solver"] : sub;
+  summary.cpu_time_s = number_at(cost, "cpu_time_s");
+  if (!summary.cpu_time_s) summary.cpu_time_s = number_at(cost, "wall_time_s");
+  summary.steps = number_at(cost, "steps");
+  summary.rhs_evaluations = number_at(cost, "rhs_evaluations");
+  // Which reference the criteria meet: the submission's own extrema, or its
+  // criteria on the kit grid, meet the like; criteria on any other grid
+  // meet the grid-independent extrema.
+  const bool own_extrema = sub.contains("extrema");
+  const bool kit_grid = have_trace && on_kit_grid(got, ref);
+  const nlohmann::json& criteria = own_extrema ? sub["extrema"] : sub.contains("criteria") ? sub["criteria"] : sub;
+  const bool use_grid = !own_extrema && kit_grid;
+  const nlohmann::json& ref_numbers = use_grid ? ref_json["criteria"] : ref_json["extrema"];
+  const nlohmann::json& ref_uncertainty = ref_json["uncertainty"][use_grid ? "criteria" : "extrema"];
+  summary.sampling = use_grid ? "kit grid" : "extrema";
+  const std::string basis = use_grid ? "criteria (0.1 deg kit grid)" : "extrema (dense output)";
   const std::vector<std::pair<std::string, Tolerance>> names = {
-      {"rms_deviation_m_per_s2", kRms},          {"contact_force_N.rise_max", kForce},
-      {"contact_force_N.rise_min", kForce},      {"contact_force_N.upper_dwell_max", kForce},
-      {"contact_force_N.return_max", kForce},    {"contact_force_N.return_min", kForce},
-      {"cam_torque_N_m.rise_max", kForce},       {"cam_torque_N_m.return_min", kForce},
-      {"jump.rise", kExact},                     {"jump.return", kExact}};
-  for (const auto& [q, tol] : names) {
-    const nlohmann::json* r = json_at(ref_criteria, q);
+      {"rms_deviation_m_per_s2", tol.rms_deviation}, {"contact_force_N.rise_max", tol.force},
+      {"contact_force_N.rise_min", tol.force},       {"contact_force_N.upper_dwell_max", tol.force},
+      {"contact_force_N.return_max", tol.force},     {"contact_force_N.return_min", tol.force},
+      {"cam_torque_N_m.rise_max", tol.force},        {"cam_torque_N_m.return_min", tol.force},
+      {"jump.rise", tol.exact},                      {"jump.return", tol.exact}};
+  for (const auto& [q, t0] : names) {
+    const bool is_jump = q.rfind("jump.", 0) == 0;
+    const nlohmann::json* r = json_at(is_jump ? ref_json["criteria"] : ref_numbers, q);
     if (!r) continue;  // not defined for this program (no upper dwell, say)
-    const nlohmann::json* v = json_at(criteria, q);
+    const nlohmann::json* v = json_at(is_jump && own_extrema && sub.contains("criteria") ? sub["criteria"] : criteria, q);
     CheckResult c;
     c.id = name + ".criteria." + q;
     c.suite = "benchmark";
     c.quantity = "criteria." + q;
-    c.provenance = "data/benchmark/reference/" + name + ".json";
-    c.tolerance = tol;
+    c.provenance = "data/benchmark/reference/" + name + ".json, " + (is_jump ? "criteria" : basis);
+    c.tolerance = t0;
+    std::optional<double> share;
     if (r->is_boolean()) {
       c.reference = r->get<bool>() ? "true" : "false";
       c.computed = v && v->is_boolean() ? (v->get<bool>() ? "true" : "false") : "missing";
@@ -198,27 +286,41 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
     } else {
       const double ref_value = r->get<double>();
       c.reference = fmt(ref_value);
+      if (const std::optional<double> u = number_at(ref_uncertainty, q)) c.reference += " +- " + fmt(*u);
       if (v && v->is_number()) {
         const double x = v->get<double>();
         c.computed = fmt(x);
         if (ref_value != 0.0) c.relative_deviation = (x - ref_value) / std::abs(ref_value);
-        // A zero reference (contact lost) takes the force tolerance of 15 N
-        // of the thesis checks.
-        Tolerance t = tol;
-        if (ref_value == 0.0) t.atol = 15.0;
+        Tolerance t = t0;
+        if (ref_value == 0.0) t.atol = tol.zero_force_atol_N;
         c.tolerance = t;
         c.passed = within(x, ref_value, t);
+        share = std::abs(x - ref_value) / std::max(t.atol, t.rtol * std::abs(ref_value));
       } else {
         c.computed = "missing";
       }
     }
-    out.checks.push_back(c);
+    add_check(summary, out, c, share);
   }
 }
 
 }  // namespace
 
-std::vector<TableResult> compare_with_benchmark(const std::string& benchmark_dir, const std::string& results_dir) {
+const BenchmarkTolerances& benchmark_tolerances() {
+  static const BenchmarkTolerances t{
+      {0.005, 0.0, "trace RMS difference within 0.5 % of the reference's largest |value|: coscad's RK4, RK45 and "
+                   "CVODE agree within 0.05 %"},
+      {0.02, 0.0, "trace maximum difference within 2 % of the reference's largest |value|: impacts after a "
+                  "lift-off are narrow in angle"},
+      {0.005, 0.0, "contact forces and torques within 0.5 %, the cross-solver tolerance of the validation"},
+      {0.02, 0.0, "RMS deviation within 2 %, the cross-solver tolerance of the validation"},
+      {0.0, 0.0, "the same verdict"},
+      15.0};
+  return t;
+}
+
+BenchmarkComparison compare_with_benchmark(const std::string& benchmark_dir, const std::string& results_dir,
+                                           bool require_all) {
   const fs::path bench(benchmark_dir);
   if (!fs::is_directory(bench / "cases")) {
     throw_input_error("benchmark folder '" + benchmark_dir + "'", "a folder with cases/ and reference/", "no cases/");
@@ -231,11 +333,30 @@ std::vector<TableResult> compare_with_benchmark(const std::string& benchmark_dir
     if (e.path().extension() == ".toml") names.push_back(e.path().stem().string());
   }
   std::sort(names.begin(), names.end());
-  std::vector<TableResult> out;
+  BenchmarkComparison out;
   for (const std::string& n : names) {
-    TableResult t{n, "benchmark case " + n, "benchmark", "cases/" + n + ".toml", {}};
-    score_case(n, bench, results_dir, t);
-    out.push_back(std::move(t));
+    BenchmarkCaseSummary s;
+    s.name = n;
+    const fs::path dir(results_dir);
+    s.submitted = fs::exists(dir / (n + ".csv")) || fs::exists(dir / (n + ".json"));
+    if (s.submitted || require_all) {
+      TableResult t{n, "benchmark case " + n, "benchmark", "cases/" + n + ".toml", {}};
+      if (s.submitted) {
+        score_case(n, bench, dir, t, s);
+      } else {
+        CheckResult c;
+        c.id = n + ".submitted";
+        c.suite = "benchmark";
+        c.quantity = "submission";
+        c.provenance = "--require-all";
+        c.reference = n + ".csv and " + n + ".json";
+        c.computed = "not submitted";
+        c.tolerance = benchmark_tolerances().exact;
+        add_check(s, t, c, std::nullopt);
+      }
+      out.tables.push_back(std::move(t));
+    }
+    out.cases.push_back(std::move(s));
   }
   return out;
 }

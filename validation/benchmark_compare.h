@@ -3,13 +3,18 @@
 // criteria against coscad's reference outputs.
 //
 // Traces (follower acceleration, contact force, cam torque) are taken at
-// the reference's cam angles by linear interpolation of the submitted
+// the reference's drive angles by linear interpolation of the submitted
 // trace; the RMS and maximum of the difference are compared with the
-// reference trace's largest magnitude. Criteria are compared one by one
-// with the tolerances of the cross-solver checks. Every comparison is a
-// CheckResult, so the report and the exit status work as for validate.
+// reference trace's largest magnitude. Criteria are compared one by one:
+// with the reference's grid criteria (maxima over the kit's 0.1 degree
+// samples) when the submitted trace is on that grid, otherwise with the
+// grid-independent extrema (located on a 0.001 degree dense output), which
+// any finer grid approaches; a submission's own "extrema" object is always
+// compared with the extrema. Every comparison is a CheckResult, so the
+// report and the exit status work as for validate.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,9 +22,36 @@
 
 namespace coscad {
 
-// One TableResult per benchmark case (id = case name). Throws InputError
-// for a missing benchmark folder; a missing or malformed results file fails
-// that case's checks with the reason.
-std::vector<TableResult> compare_with_benchmark(const std::string& benchmark_dir, const std::string& results_dir);
+// The kit's tolerances (data/benchmark/README.md gives each reason; each is
+// at least 10 times the reference's estimated numerical uncertainty,
+// tests/test_benchmark_kit.cc).
+struct BenchmarkTolerances {
+  Tolerance trace_rms, trace_max, force, rms_deviation, exact;
+  double zero_force_atol_N;  // where the reference force is 0 (contact lost)
+};
+const BenchmarkTolerances& benchmark_tolerances();
+
+// One case of a comparison, for the summary and the cost table.
+struct BenchmarkCaseSummary {
+  std::string name;
+  bool submitted = false;
+  std::size_t passed = 0, failed = 0;
+  std::optional<double> largest_deviation;       // largest |relative deviation| over the checks
+  std::optional<double> largest_tolerance_share; // largest |difference| / allowed difference
+  std::string sampling;                          // "kit grid" or "extrema"
+  std::optional<double> cpu_time_s, steps, rhs_evaluations;  // as submitted
+};
+
+struct BenchmarkComparison {
+  std::vector<TableResult> tables;           // one per scored case (id = case name)
+  std::vector<BenchmarkCaseSummary> cases;   // every case of the kit, in name order
+};
+
+// Scores the cases with a NAME.csv or NAME.json in `results_dir`; the others
+// are "not submitted" and fail only with `require_all`. Throws InputError
+// for a missing benchmark or results folder; a missing or malformed file of
+// a submitted case fails that case's checks with the file, line and reason.
+BenchmarkComparison compare_with_benchmark(const std::string& benchmark_dir, const std::string& results_dir,
+                                           bool require_all = false);
 
 }  // namespace coscad
