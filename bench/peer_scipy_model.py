@@ -60,16 +60,46 @@ BASIC = dict(
 # --------------------------------------------------------------------------
 # Cam program (cam_program.cc) with the cycloidal law (motion/cycloidal.cc)
 
+def law(name, coefficients=()):
+    """The normalised displacement f(u), u and f in [0, 1], of a motion law,
+    as (f, df/du, d2f/du2): the textbook closed forms."""
+    sin, cos, pi = math.sin, math.cos, math.pi
+    if name == "cycloidal":
+        return lambda u: (u - sin(TWO_PI * u) / TWO_PI, 1.0 - cos(TWO_PI * u), TWO_PI * sin(TWO_PI * u))
+    if name == "parabolic":  # constant acceleration, reversing at mid-segment
+        return lambda u: (2.0 * u * u, 4.0 * u, 4.0) if u < 0.5 else \
+            (1.0 - 2.0 * (1.0 - u) ** 2, 4.0 * (1.0 - u), -4.0)
+    if name == "simple_harmonic":
+        return lambda u: (0.5 * (1.0 - cos(pi * u)), 0.5 * pi * sin(pi * u), 0.5 * pi * pi * cos(pi * u))
+    poly = {"polynomial_345": (0, 0, 0, 10, -15, 6),
+            "polynomial_4567": (0, 0, 0, 0, 35, -84, 70, -20),
+            "user_polynomial": tuple(coefficients)}.get(name)
+    if poly is None:
+        raise ValueError("motion law not implemented here: " + name)
+
+    def f(u):
+        v = d1 = d2 = 0.0
+        for k, c in enumerate(poly):
+            v += c * u ** k
+            if k >= 1:
+                d1 += k * c * u ** (k - 1)
+            if k >= 2:
+                d2 += k * (k - 1) * c * u ** (k - 2)
+        return v, d1, d2
+    return f
+
+
 def make_program(p):
-    """List of (kind, start_rad, end_rad, start_level, h signed) segments."""
+    """List of (kind, start_rad, end_rad, start_level, h signed, law) segments."""
     segs = []
     start = 0.0
     level = 0.0
     for seg in p["segments"]:
         kind, end_deg = seg[0], seg[1]
-        # An optional third entry is the segment's own lift (R-R-R programs).
+        # Optional: the segment's own lift (R-R-R programs) and motion law.
         h = kind * (seg[2] if len(seg) > 2 else p["lift_m"])
-        segs.append((kind, start * DEG, end_deg * DEG, level, h))
+        f = law(seg[3] if len(seg) > 3 else p.get("motion", "cycloidal"), p.get("polynomial_coefficients", ()))
+        segs.append((kind, start * DEG, end_deg * DEG, level, h, f))
         level += h
         start = end_deg
     return segs
@@ -91,7 +121,7 @@ def make_lift(segs):
         i = 0
         while i < last and w >= ends[i]:
             i += 1
-        kind, a, b, level, h = segs[i]
+        kind, a, b, level, h, f = segs[i]
         if kind == 0:
             return i, level, 0.0, 0.0
         beta = b - a
@@ -100,10 +130,8 @@ def make_lift(segs):
             u = 0.0
         elif u > 1.0:
             u = 1.0
-        sn = sin(TWO_PI * u)
-        cs = cos(TWO_PI * u)
-        return (i, level + h * (u - sn / TWO_PI), h * (1.0 - cs) / beta,
-                h * (TWO_PI * sn) / (beta * beta))
+        v, d1, d2 = f(u)
+        return i, level + h * v, h * d1 / beta, h * d2 / (beta * beta)
 
     return lift
 

@@ -5,7 +5,8 @@ benchmark kit and writes a submission folder for `coscad compare`
 
 The model is a separate implementation of the thesis's 7-DOF system (scipy's
 solve_ivp, no code shared with coscad). It covers what it implements: the
-cycloidal law, any program of rises, dwells and returns, return-spring surge
+cycloidal, parabolic, simple harmonic, 3-4-5, 4-5-6-7 and user polynomial
+laws (textbook closed forms), any program of rises, dwells and returns, return-spring surge
 on with the stiffness-proportional damping split, no lift error, the dynamic
 analysis. A case outside that is listed as not covered and not written, so
 compare shows it as "not submitted".
@@ -37,13 +38,15 @@ def parameters(case):
     if case["lift_error"]["mode"] != "none":
         return None, "no lift error"
     motions = {seg.get("motion", prog["motion"]) for seg in prog["segment"] if seg["kind"] != "dwell"}
-    if motions != {"cycloidal"}:
-        return None, "only the cycloidal law (case has %s)" % ", ".join(sorted(motions))
+    known = {"cycloidal", "parabolic", "simple_harmonic", "polynomial_345", "polynomial_4567", "user_polynomial"}
+    if not motions <= known:
+        return None, "not the laws it implements (case has %s)" % ", ".join(sorted(motions - known))
     if not spring["surge"] or spring["damping_split"] != "stiffness_proportional" \
             or spring["irs0_lumped_mass_fraction"] != 0.0:
         return None, "only the surging spring chain with the stiffness-proportional split"
     kinds = {"dwell": 0, "rise": 1, "return": -1}
-    segments = tuple((kinds[s["kind"]], s["end_deg"], s.get("lift_m", prog["lift_m"])) for s in prog["segment"])
+    segments = tuple((kinds[s["kind"]], s["end_deg"], s.get("lift_m", prog["lift_m"]), s.get("motion", prog["motion"]))
+                     for s in prog["segment"])
     p = dict(
         speed_rpm=case["speed_rpm"],
         base_circle_diameter_m=cam["base_circle_diameter_m"], roller_diameter_m=cam["roller_diameter_m"],
@@ -57,7 +60,8 @@ def parameters(case):
         F_w=fol["work_load_N"],
         K_rs=spring["stiffness_N_per_m"], M_rs=spring["mass_kg"], zeta_rs=spring["damping_ratio"],
         delta_rs=spring["initial_compression_m"],
-        lift_m=prog["lift_m"], segments=segments)
+        lift_m=prog["lift_m"], motion=prog["motion"],
+        polynomial_coefficients=prog.get("polynomial_coefficients", ()), segments=segments)
     return p, ""
 
 

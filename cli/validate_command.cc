@@ -139,7 +139,7 @@ std::vector<ReportTable> compare_tables(const BenchmarkComparison& cmp, const st
                            optional_number(s.cpu_time_s, "{:.3g}"), optional_number(s.steps, "{:.0f}"),
                            optional_number(s.rhs_evaluations, "{:.0f}")});
     }
-    if (baseline.is_object() && baseline.contains(s.name)) {
+    if (s.submitted && baseline.is_object() && baseline.contains(s.name)) {
       for (const auto& [solution, b] : baseline[s.name].items()) {
         auto num = [&](const char* k) -> std::optional<double> {
           if (b.contains(k) && b[k].is_number()) return b[k].get<double>();
