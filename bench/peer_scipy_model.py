@@ -162,7 +162,7 @@ def derive(p):
                                      p["contact_radius_cap_m"], rb)
     keq = 1.0 / (1.0 / p["K_f"] + 1.0 / d["kh_base"] + 1.0 / p["K_vs"])
     d["preload"] = keq * p["K_rs"] * p["delta_rs"] / (keq + p["K_rs"])
-    # Cam mass and inertia (A.6, A.7 as corrected in model-notes.md):
+    # Cam mass and inertia (A.6, A.7 with the correction of docs/model.md):
     # periodic trapezoid at 0.01 deg, as kinematics.cc cam_mass_properties.
     lift = make_lift(make_program(p))
     n = int(round(360.0 / 0.01))

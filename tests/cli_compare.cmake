@@ -39,7 +39,7 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "drrd_345 +not submitted" OR NOT out MATCHE
   message(FATAL_ERROR "a partial submission should pass with the rest not submitted (rc ${rc}):\n${out}")
 endif()
 file(READ "${WORK}/part-report/report.md" md)
-if(NOT md MATCHES "## Summary per case" OR NOT md MATCHES "\\| basic_cycloidal \\| pass \\| 16 \\| 0 \\|"
+if(NOT md MATCHES "## Summary per case" OR NOT md MATCHES "\\| basic_cycloidal \\| pass \\| 20 \\| 0 \\|"
    OR NOT md MATCHES "## Accuracy and cost")
   message(FATAL_ERROR "the compare report does not open with the case summary and the cost table:\n${md}")
 endif()

@@ -20,7 +20,7 @@ foreach(kind good perturbed)
   endif()
   execute_process(COMMAND "${COSCAD}" compare "${WORK}/${kind}" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
   if(kind STREQUAL "good")
-    if(NOT rc EQUAL 0 OR NOT out MATCHES "\n[0-9]+ passed, 0 failed\n" OR NOT out MATCHES "basic_cycloidal +16 passed, 0 failed")
+    if(NOT rc EQUAL 0 OR NOT out MATCHES "\n[0-9]+ passed, 0 failed\n" OR NOT out MATCHES "basic_cycloidal +20 passed, 0 failed")
       message(FATAL_ERROR "compare failed the peer submission:\n${log}\n${out}")
     endif()
   elseif(rc EQUAL 0 OR NOT out MATCHES "fail +basic_cycloidal\\.trace\\.contact_force_N\\.rms"

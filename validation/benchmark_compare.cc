@@ -250,6 +250,28 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
   if (!summary.cpu_time_s) summary.cpu_time_s = number_at(cost, "wall_time_s");
   summary.steps = number_at(cost, "steps");
   summary.rhs_evaluations = number_at(cost, "rhs_evaluations");
+  // Derived values, when submitted: what a port checks first.
+  if (sub.contains("derived") && ref_json.contains("derived")) {
+    for (const auto& [key, r] : ref_json["derived"].items()) {
+      if (!r.is_number()) continue;
+      const std::optional<double> x = number_at(sub["derived"], key);
+      CheckResult c;
+      c.id = name + ".derived." + key;
+      c.suite = "benchmark";
+      c.quantity = "derived." + key;
+      c.provenance = "data/benchmark/reference/" + name + ".json, derived";
+      c.reference = fmt(r.get<double>());
+      c.computed = x ? fmt(*x) : "missing";
+      c.tolerance = tol.derived;
+      std::optional<double> share;
+      if (x) {
+        c.relative_deviation = (*x - r.get<double>()) / std::abs(r.get<double>());
+        c.passed = within(*x, r.get<double>(), tol.derived);
+        share = std::abs(*c.relative_deviation) / tol.derived.rtol;
+      }
+      add_check(summary, out, c, share);
+    }
+  }
   // Which reference the criteria meet: the submission's own extrema, or its
   // criteria on the kit grid, meet the like; criteria on any other grid
   // meet the grid-independent extrema.
@@ -315,6 +337,8 @@ const BenchmarkTolerances& benchmark_tolerances() {
       {0.005, 0.0, "contact forces and torques within 0.5 %, the cross-solver tolerance of the validation"},
       {0.02, 0.0, "RMS deviation within 2 %, the cross-solver tolerance of the validation"},
       {0.0, 0.0, "the same verdict"},
+      {1e-4, 0.0, "derived values within 0.01 %: closed forms and a quadrature of the profile (coscad's and the "
+                  "independent Python model's agree within 1e-12)"},
       15.0};
   return t;
 }

@@ -26,7 +26,7 @@ namespace coscad {
 // at least 10 times the reference's estimated numerical uncertainty,
 // tests/test_benchmark_kit.cc).
 struct BenchmarkTolerances {
-  Tolerance trace_rms, trace_max, force, rms_deviation, exact;
+  Tolerance trace_rms, trace_max, force, rms_deviation, exact, derived;
   double zero_force_atol_N;  // where the reference force is 0 (contact lost)
 };
 const BenchmarkTolerances& benchmark_tolerances();
