@@ -37,6 +37,7 @@ struct CompareOptions {
   std::string benchmark_dir;
   std::string report_dir;
   std::string json;
+  bool require_all = false;
 };
 int run_compare(const CompareOptions& o);
 int run_keys();

@@ -241,8 +241,21 @@ std::string markdown(const std::vector<TableResult>& tables, const std::vector<J
     << "coscad " << m.version << (m.wall_time_s >= 0 ? "; wall time " + format_number(m.wall_time_s) + " s" : "")
     << "; solver RK4, 0.1 deg step, third cycle reported (thesis section 5.2), unless a check says otherwise.\n\n"
     << "Source commit " << m.git_commit << ". " << m.run_notes << "\n\n"
-    << "**" << t.passed << " passed, " << t.failed << " failed, " << t.explained << " explained**\n\n"
-    << kVerdictWords << "\n\n"
+    << "**" << t.passed << " passed, " << t.failed << " failed, " << t.explained << " explained**\n\n";
+  for (const ReportTable& it : m.intro_tables) {
+    o << "## " << it.title << "\n\n" << (it.note.empty() ? "" : it.note + "\n\n") << "|";
+    for (const std::string& h : it.header) o << " " << h << " |";
+    o << "\n|";
+    for (std::size_t i = 0; i < it.header.size(); ++i) o << "---|";
+    o << "\n";
+    for (const auto& row : it.rows) {
+      o << "|";
+      for (const std::string& cell : row) o << " " << cell << " |";
+      o << "\n";
+    }
+    o << "\n";
+  }
+  o << kVerdictWords << "\n\n"
     << "## Summary\n\n"
     << "| table | suite | passed | failed | explained | largest deviation |\n|---|---|---|---|---|---|\n";
   for (const TableResult& r : tables) {
@@ -302,7 +315,21 @@ std::string html(const std::vector<TableResult>& tables, const std::vector<Joint
     << "; solver RK4, 0.1 deg step, third cycle reported (thesis section 5.2), unless a check says otherwise.</p>\n"
     << "<p>Source commit " << html_escape(m.git_commit) << ". " << html_escape(m.run_notes) << "</p>\n"
     << "<p><strong>" << t.passed << " passed, " << t.failed << " failed, " << t.explained
-    << " explained</strong></p>\n<p>" << html_escape(kVerdictWords) << "</p>\n";
+    << " explained</strong></p>\n";
+  for (const ReportTable& it : m.intro_tables) {
+    o << "<h2>" << html_escape(it.title) << "</h2>\n";
+    if (!it.note.empty()) o << "<p>" << html_escape(it.note) << "</p>\n";
+    o << "<table><tr>";
+    for (const std::string& h : it.header) o << "<th>" << html_escape(h) << "</th>";
+    o << "</tr>\n";
+    for (const auto& row : it.rows) {
+      o << "<tr>";
+      for (const std::string& cell : row) o << "<td>" << html_escape(cell) << "</td>";
+      o << "</tr>\n";
+    }
+    o << "</table>\n";
+  }
+  o << "<p>" << html_escape(kVerdictWords) << "</p>\n";
   bool any_figure = !m.figures_problem.empty();
   for (const ReportFigure& f : m.figures) any_figure |= !is_family_figure(f, joint);
   o << "<h2 id=\"summary\">Summary</h2>\n<table><tr><th>table</th><th>suite</th><th>passed</th><th>failed</th>"
