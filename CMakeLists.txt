@@ -73,6 +73,7 @@ add_library(coscad_engine
   engine/case_keys.cc
   engine/case_file.cc
   engine/run.cc
+  engine/flights.cc
   engine/json_results.cc
   engine/output_file.cc
   engine/trace_csv.cc

@@ -12,6 +12,7 @@
 
 #include "engine/case_file.h"
 #include "engine/distributed.h"
+#include "engine/flights.h"
 #include "engine/case_keys.h"
 #include "engine/json_results.h"
 #include "engine/jump_speed.h"
@@ -46,6 +47,24 @@ void print_summary(const nlohmann::json& j, const std::string& prefix = "") {
       fmt::print("{:<48} {}\n", name, it->dump());
     }
   }
+}
+
+// One line of simulate's text output about r.flights[index], e.g. "flight 2:
+// lift-off on the return at cam 242.04 deg (drive 242.11 deg), ...".
+std::string flight_text(const SimulationResult& r, std::size_t index) {
+  const Flight& f = r.flights[index];
+  const auto& segments = r.resolved.model.program.segments;
+  std::string s = fmt::format("flight {}: lift-off on the {} at cam {:.2f} deg (drive {:.2f} deg)", index + 1,
+                              segment_kind_name(segments[f.lift_off_segment].kind), f.lift_off_cam_angle_deg,
+                              f.lift_off_drive_angle_deg);
+  if (!f.landed) return s + ", no re-contact in the reported cycle";
+  return s + fmt::format(", re-contact at cam {:.2f} deg (drive {:.2f} deg){}: {:.2f} deg, {:.3g} ms in the air, "
+                         "separation up to {:.1f} um at {:.1f} deg, closing at {:.3g} m/s, "
+                         "largest landing force {:.4g} N at {:.1f} deg",
+                         f.recontact_cam_angle_deg, f.recontact_drive_angle_deg,
+                         f.wraps ? " of the next cycle" : "", f.duration_deg, f.duration_s * 1e3,
+                         f.separation_max_m * 1e6, f.separation_max_cam_angle_deg, f.recontact_velocity_m_per_s,
+                         f.landing_force_max_N, f.landing_force_max_cam_angle_deg);
 }
 
 }  // namespace
@@ -84,7 +103,10 @@ int run_simulate(const CommonOptions& o) {
   const std::string csv_text = o.csv.empty() ? "" : trace_csv(r);
   if (!o.csv.empty()) write_output(o.csv, csv_text);
   if (!o.json.empty()) write_output(o.json, json_text);
-  if (o.json != "-") print_summary(nlohmann::json{{"criteria", j["criteria"]}});
+  if (o.json != "-") {
+    print_summary(nlohmann::json{{"criteria", j["criteria"]}});
+    for (std::size_t i = 0; i < r.flights.size(); ++i) fmt::print("{}\n", flight_text(r, i));
+  }
   return 0;
 }
 

@@ -24,6 +24,38 @@ void put(nlohmann::json& j, const char* name, const std::optional<T>& v) {
   if (v) j[name] = *v;
 }
 
+// The flights (engine/flights.h), one object each; a flight without a
+// re-contact in the reported cycle has only its lift-off.
+nlohmann::json flights_to_json(const SimulationResult& r) {
+  nlohmann::json out = nlohmann::json::array();
+  const auto& segments = r.resolved.model.program.segments;
+  for (const Flight& f : r.flights) {
+    nlohmann::json j{{"lift_off", {{"time_s", f.lift_off_time_s},
+                                   {"cam_angle_deg", f.lift_off_cam_angle_deg},
+                                   {"drive_angle_deg", f.lift_off_drive_angle_deg},
+                                   {"segment", f.lift_off_segment + 1},
+                                   {"kind", segment_kind_name(segments[f.lift_off_segment].kind)}}},
+                     {"landed", f.landed}};
+    if (f.landed) {
+      j["recontact"] = {{"time_s", f.recontact_time_s},
+                        {"cam_angle_deg", f.recontact_cam_angle_deg},
+                        {"drive_angle_deg", f.recontact_drive_angle_deg},
+                        {"segment", f.recontact_segment + 1},
+                        {"kind", segment_kind_name(segments[f.recontact_segment].kind)},
+                        {"next_cycle", f.wraps}};
+      j["duration_s"] = f.duration_s;
+      j["duration_deg"] = f.duration_deg;
+      j["separation_max_m"] = f.separation_max_m;
+      j["separation_max_cam_angle_deg"] = f.separation_max_cam_angle_deg;
+      j["recontact_velocity_m_per_s"] = f.recontact_velocity_m_per_s;
+      j["landing_force_max_N"] = f.landing_force_max_N;
+      j["landing_force_max_cam_angle_deg"] = f.landing_force_max_cam_angle_deg;
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json case_to_json(const Case& c) {
@@ -125,6 +157,7 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
   }
   if (r.state_size > 0) {
     j["events"] = {{"lift_off_deg", lift_off}, {"recontact_deg", recontact}, {"per_segment", per_segment}};
+    j["flights"] = flights_to_json(r);
   }
   return j;
 }

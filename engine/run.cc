@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "engine/case_keys.h"
+#include "engine/flights.h"
 #include "engine/inspection_file.h"
 #include "reference/input_error.h"
 #include "reference/rigid_kinematics.h"
@@ -101,7 +102,12 @@ class Recorder {
     const char* kind = k == CamFollowerSystem::kFrictionEvent ? "friction_reversal"
                        : direction < 0                       ? "lift_off"
                                                              : "recontact";
-    r_.events.push_back({kind, t, wrap_angle(x[0]) * 180.0 / std::numbers::pi, system_.program().segment_index(x[0])});
+    const double deg = 180.0 / std::numbers::pi;
+    const std::size_t n = system_.degrees_of_freedom();
+    const double drive = std::fmod(system_.derived().omega_rad_per_s * t * deg, 360.0);
+    // Closing velocity d(s + y1 - y2)/dt = s'(theta) theta' + y1' - y2'.
+    const double closing = system_.lift().at(x[0]).ds * x[n] + x[n + 1] - x[n + 2];
+    r_.events.push_back({kind, t, wrap_angle(x[0]) * deg, system_.program().segment_index(x[0]), drive, closing});
   }
 
  private:
@@ -207,6 +213,7 @@ SimulationResult simulate_case(const Case& c) {
   }
   r.criteria = compute_criteria(r.cycle, system.program(), omega);
   r.criteria.max_rate_of_deviation_mm_per_deg = excitation.max_rate_of_deviation_mm_per_deg;
+  r.flights = find_flights(r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -26,7 +26,9 @@ std::string trace_csv(const SimulationResult& r) {
                                 "y6_dot_m_per_s"};
   for (std::size_t i = 0; i < dof; ++i) out << ',' << names[i];
   for (std::size_t i = 0; i < dof; ++i) out << ',' << rates[i];
-  out << '\n';
+  // drive_angle_deg repeats cam_angle_deg (kept for existing readers) under
+  // a name that says which angle it is.
+  out << ",drive_angle_deg\n";
   for (std::size_t k = 0; k < r.cycle.size(); ++k) {
     const SystemSample& s = r.cycle[k];
     const double drive_deg = std::round(std::fmod(omega * s.time_s * deg, 360.0) * 1e9) / 1e9;
@@ -41,7 +43,7 @@ std::string trace_csv(const SimulationResult& r) {
         << format_number(s.contact_stiffness_N_per_m) << ',' << format_number(s.lift_m) << ','
         << format_number(s.lift_m - s.ideal_lift_m);
     for (std::size_t i = 0; i < n; ++i) out << ',' << format_number(r.states[k * n + i]);
-    out << '\n';
+    out << ',' << format_number(drive_deg == 360.0 ? 0.0 : drive_deg) << '\n';
   }
   return out.str();
 }

@@ -29,6 +29,7 @@ coscad_add_test(test_validation_suites test_validation_suites.cc)
 coscad_add_test(test_smoothing_spline test_smoothing_spline.cc)
 coscad_add_test(test_lift_error test_lift_error.cc)
 coscad_add_test(test_inspection_file test_inspection_file.cc)
+coscad_add_test(test_flights test_flights.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.
