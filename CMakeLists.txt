@@ -47,6 +47,7 @@ add_library(coscad_reference
   reference/cam_program.cc
   reference/parameters.cc
   reference/kinematics.cc
+  reference/cam_geometry.cc
   reference/contact.cc
   reference/return_spring.cc
   reference/cam_follower_system.cc

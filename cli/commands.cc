@@ -1,7 +1,10 @@
 #include "cli/commands.h"
 
-#include <cstdio>
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -21,6 +24,7 @@
 #include "engine/output_file.h"
 #include "engine/run.h"
 #include "engine/trace_csv.h"
+#include "reference/cam_geometry.h"
 #include "validation/studies.h"
 #include "reference/input_error.h"
 #include "reference/random_normal.h"
@@ -67,10 +71,77 @@ std::string flight_text(const SimulationResult& r, std::size_t index) {
                          f.landing_force_max_N, f.landing_force_max_cam_angle_deg);
 }
 
+// The figures of one simulate run (coscad plot, simulate --plot): the trace
+// goes to DIR/traces/run.csv, the figure list to DIR/traces/index.json, and
+// reports/make_figures.py (the report's drawing code) writes
+// DIR/figures/NAME.png and .svg. Flights are marked at their drive angles,
+// the trace's cam_angle_deg axis.
+void write_plots(const std::string& dir, const std::string& csv_text, const nlohmann::json& run) {
+  nlohmann::json flights = nlohmann::json::array();
+  if (run.contains("flights")) {
+    for (const nlohmann::json& f : run["flights"]) {
+      if (f.value("landed", false)) {
+        flights.push_back({f["lift_off"]["drive_angle_deg"], f["recontact"]["drive_angle_deg"]});
+      }
+    }
+  }
+  const std::string label = run["case"]["program"]["motion"].get<std::string>() + ", " +
+                            format_number(run["case"]["speed_rpm"].get<double>()) + " rpm";
+  nlohmann::json index = nlohmann::json::array();
+  const char* kinds[][2] = {{"acceleration", "Follower and theoretical acceleration"},
+                            {"contact_force", "Contact force and pressure angle"},
+                            {"torque_speed", "Cam torque and speed"},
+                            {"lift_error", "Lift error"}};
+  for (const auto& [kind, title] : kinds) {
+    index.push_back({{"name", kind}, {"title", std::string(title) + " (" + label + ")"}, {"kind", kind},
+                     {"csv", "traces/run.csv"}, {"flights", flights}, {"svg", true},
+                     {"cycle", run["solver"]["reported_cycle"]}});
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(dir + "/traces", ec);
+  if (ec) throw_input_error("--plot/--out " + dir, "a folder that can be created", ec.message());
+  write_output(dir + "/traces/run.csv", csv_text);
+  write_output(dir + "/traces/index.json", index.dump(2) + "\n");
+  const std::string log = dir + "/traces/make_figures.log";
+  const std::string command = "python3 '" + std::string(COSCAD_SOURCE_DIR) + "/reports/make_figures.py' '" + dir +
+                              "' > '" + log + "' 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    throw std::runtime_error("plot: reports/make_figures.py failed: " + text.str());
+  }
+}
+
 }  // namespace
+
+int run_plot(const PlotCliOptions& o) {
+  std::ifstream in(o.run_json);
+  if (!in) throw_input_error(o.run_json, "a readable coscad simulate JSON file", "a file that cannot be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json run = nlohmann::json::parse(text.str(), nullptr, false);
+  if (run.is_discarded() || !run.is_object() || !run.contains("criteria") || !run.contains("case")) {
+    throw_input_error(o.run_json, "the JSON of coscad simulate --json", "a file that is not one");
+  }
+  if (!run.contains("trace_csv") || !run["trace_csv"].is_string()) {
+    throw_input_error(o.run_json, "a run written with --json FILE and --csv FILE (its trace_csv names the CSV)",
+                      "no trace_csv");
+  }
+  const std::filesystem::path csv =
+      std::filesystem::path(o.run_json).parent_path() / run["trace_csv"].get<std::string>();
+  std::ifstream csv_in(csv);
+  if (!csv_in) throw_input_error(o.run_json + ": trace_csv", "a readable CSV beside the JSON", "'" + csv.string() + "'");
+  std::stringstream csv_text;
+  csv_text << csv_in.rdbuf();
+  write_plots(o.out_dir, csv_text.str(), run);
+  return 0;
+}
+
 
 int run_theory(const CommonOptions& o) {
   const TheoryResult r = theory_case(load_case(o));
+  for (const std::string& w : r.geometry.warnings) fmt::print(stderr, "coscad: warning: {}\n", w);
   const nlohmann::json j = theory_to_json(r);
   if (!o.json.empty()) write_output(o.json, j.dump(2) + "\n");
   if (o.json != "-") print_summary(j);
@@ -82,6 +153,7 @@ int run_simulate(const CommonOptions& o) {
   const std::string warning = rk4_stability_warning(c);
   if (!warning.empty()) fmt::print(stderr, "coscad: warning: {}\n", warning);
   const SimulationResult r = simulate_case(c);
+  for (const std::string& w : r.warnings) fmt::print(stderr, "coscad: warning: {}\n", w);
   nlohmann::json j = simulation_to_json(r, !o.no_timing);
   if (o.repeat > 1) {
     // Timing runs: each must give the first's results (determinism), and
@@ -99,10 +171,16 @@ int run_simulate(const CommonOptions& o) {
     if (!o.no_timing) j["solver"]["wall_time_repeats_s"] = times;
   }
   // Everything is computed before anything is written.
+  if (!o.csv.empty() && !o.json.empty() && o.json != "-" && o.csv != "-") {
+    // The trace the JSON belongs to, relative to the JSON's folder (coscad plot).
+    const auto json_dir = std::filesystem::absolute(o.json).parent_path();
+    j["trace_csv"] = std::filesystem::absolute(o.csv).lexically_relative(json_dir).generic_string();
+  }
   const std::string json_text = j.dump(2) + "\n";
-  const std::string csv_text = o.csv.empty() ? "" : trace_csv(r);
+  const std::string csv_text = o.csv.empty() && o.plot_dir.empty() ? "" : trace_csv(r);
   if (!o.csv.empty()) write_output(o.csv, csv_text);
   if (!o.json.empty()) write_output(o.json, json_text);
+  if (!o.plot_dir.empty()) write_plots(o.plot_dir, csv_text, j);
   if (o.json != "-") {
     print_summary(nlohmann::json{{"criteria", j["criteria"]}});
     for (std::size_t i = 0; i < r.flights.size(); ++i) fmt::print("{}\n", flight_text(r, i));
@@ -157,7 +235,9 @@ int run_lift_error(const LiftErrorCliOptions& o) {
 }
 
 int run_study_command(const StudyCliOptions& o) {
-  const nlohmann::json j = run_study(o.name, load_case(o.common), o.samples);
+  const Case c = load_case(o.common);
+  require_cuttable_cam(c, build_excitation(c));  // the studies' own runs need a cam that can be cut
+  const nlohmann::json j = run_study(o.name, c, o.samples);
   if (!o.common.json.empty()) write_output(o.common.json, j.dump(2) + "\n");
   if (o.common.json != "-") fmt::print("{}\n", j.dump(2));
   return 0;
@@ -188,9 +268,88 @@ int run_sweep_command(const SweepCliOptions& o) {
   if (o.common.json != "-" && distribution().rank == 0) {
     for (const nlohmann::json& p : j["points"]) {
       fmt::print("\n{} = {}\n", so.key, p["value"].get<std::string>());
-      print_summary(p["criteria"]);
+      if (p.contains("refused")) fmt::print("refused: {}\n", p["refused"].get<std::string>());
+      else print_summary(p["criteria"]);
     }
   }
+  return 0;
+}
+
+namespace {
+
+// The profile as SVG: the cam outline, its base circle, the pitch curve and
+// the roller at one cam angle, in the cam-fixed frame (x right, y up; the
+// SVG's y axis points down, hence the minus signs), in millimetres.
+std::string profile_svg(const std::vector<ProfileRow>& rows, const CamGeometry& g, const ProfileRow& at) {
+  double extent = g.base_radius_m + 2.0 * g.roller_radius_m;
+  for (const ProfileRow& r : rows) extent = std::max({extent, std::hypot(r.pitch_x_m, r.pitch_y_m) + g.roller_radius_m});
+  const double half = extent * 1e3 * 1.05;
+  auto points = [&](bool pitch) {
+    std::string p;
+    for (const ProfileRow& r : rows) {
+      const double x = (pitch ? r.pitch_x_m : r.surface_x_m) * 1e3, y = -(pitch ? r.pitch_y_m : r.surface_y_m) * 1e3;
+      p += fmt::format("{:.4f},{:.4f} ", x, y);
+    }
+    return p;
+  };
+  std::string out = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"{0:.3f} {0:.3f} {1:.3f} {1:.3f}\" width=\"600\" "
+      "height=\"600\">\n<title>cam profile (mm, cam-fixed frame; the cam turns counter-clockwise)</title>\n",
+      -half, 2.0 * half);
+  const double stroke = half / 300.0;
+  out += fmt::format("<polygon points=\"{}\" fill=\"#d8dde6\" stroke=\"#1f3b73\" stroke-width=\"{:.4f}\"/>\n",
+                     points(false), 2 * stroke);
+  out += fmt::format("<circle cx=\"0\" cy=\"0\" r=\"{:.4f}\" fill=\"none\" stroke=\"#777\" stroke-width=\"{:.4f}\" "
+                     "stroke-dasharray=\"{:.4f}\"/>\n",
+                     g.base_radius_m * 1e3, stroke, 4 * stroke);
+  out += fmt::format("<polygon points=\"{}\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"{:.4f}\" "
+                     "stroke-dasharray=\"{:.4f}\"/>\n",
+                     points(true), stroke, 6 * stroke);
+  out += fmt::format("<circle cx=\"{:.4f}\" cy=\"{:.4f}\" r=\"{:.4f}\" fill=\"none\" stroke=\"#117a65\" "
+                     "stroke-width=\"{:.4f}\"/>\n",
+                     at.pitch_x_m * 1e3, -at.pitch_y_m * 1e3, g.roller_radius_m * 1e3, 2 * stroke);
+  out += fmt::format("<circle cx=\"0\" cy=\"0\" r=\"{:.4f}\" fill=\"#000\"/>\n", 3 * stroke);
+  out += fmt::format("<text x=\"{:.3f}\" y=\"{:.3f}\" font-size=\"{:.3f}\">roller at cam angle {} deg; "
+                     "outline: cam surface, dashed: base circle and pitch curve</text>\n",
+                     -half * 0.97, -half * 0.92, half / 25.0, format_number(at.cam_angle_deg));
+  return out + "</svg>\n";
+}
+
+}  // namespace
+
+int run_profile(const ProfileCliOptions& o) {
+  if (o.common.csv.empty() && o.svg.empty()) throw_input_error("profile", "--csv FILE and/or --svg FILE", "neither");
+  const double per_turn = 360.0 / o.step_deg;
+  if (!(o.step_deg > 0.0 && o.step_deg <= 1.0) || std::abs(per_turn - std::round(per_turn)) > 1e-9 * per_turn) {
+    throw_input_error("--step", "a step in (0, 1] deg that divides 360 deg", format_number(o.step_deg));
+  }
+  if (!(o.roller_at_deg >= 0.0 && o.roller_at_deg < 360.0)) {
+    throw_input_error("--roller-at", "a cam angle in [0, 360) deg", format_number(o.roller_at_deg));
+  }
+  const Case c = load_case(o.common);
+  const Excitation excitation = build_excitation(c);
+  const CamProgram program(c.model.program);
+  const CamGeometry g = make_cam_geometry(c.model.cam);
+  const LiftProfile& lift = excitation.lift ? *excitation.lift : static_cast<const LiftProfile&>(program);
+  const std::vector<ProfileRow> rows = cam_profile(g, lift, program, o.step_deg);
+  std::string csv = "# Cam profile written by coscad profile " COSCAD_VERSION "\n";
+  csv += std::string("# ") + (excitation.lift ? "machined lift (lift_error.mode " + c.lift_error.mode + ")" : "ideal program") +
+         "; cam-fixed frame, origin on the cam axis, metres; the cam turns counter-clockwise (the pitch point runs "
+         "clockwise in this frame as the cam angle grows); follower offset e = " + format_number(g.offset_m) +
+         " m to +x; radii of curvature signed, positive convex\n";
+  csv += "cam_angle_deg,segment,pitch_x_m,pitch_y_m,surface_x_m,surface_y_m,pitch_radius_of_curvature_m,"
+         "surface_radius_of_curvature_m,pressure_angle_deg\n";
+  for (const ProfileRow& r : rows) {
+    csv += format_number(std::round(r.cam_angle_deg * 1e9) / 1e9) + "," +
+           segment_kind_name(program.segments()[r.segment].kind) + "," + format_number(r.pitch_x_m) + "," +
+           format_number(r.pitch_y_m) + "," + format_number(r.surface_x_m) + "," + format_number(r.surface_y_m) + "," +
+           format_number(r.pitch_radius_m) + "," + format_number(r.surface_radius_m) + "," +
+           format_number(r.pressure_angle_deg) + "\n";
+  }
+  const ProfileRow at = profile_row(g, lift, program, o.roller_at_deg);
+  const std::string svg = o.svg.empty() ? "" : profile_svg(rows, g, at);
+  if (!o.common.csv.empty()) write_output(o.common.csv, csv);
+  if (!o.svg.empty()) write_output(o.svg, svg);
   return 0;
 }
 

@@ -17,6 +17,7 @@ struct CommonOptions {
   // simulate: runs of the case in this process (timing: the first pays for
   // first-touch memory, the later ones show the steady state).
   std::size_t repeat = 1;
+  std::string plot_dir;  // simulate --plot DIR
 };
 
 struct ValidateOptions {
@@ -75,5 +76,19 @@ struct JumpSpeedCliOptions {
   double resolution_rpm = 1.0;
 };
 int run_jump_speed(const JumpSpeedCliOptions& o);
+
+struct ProfileCliOptions {
+  CommonOptions common;
+  std::string svg;
+  double step_deg = 0.1;
+  double roller_at_deg = 0.0;
+};
+int run_profile(const ProfileCliOptions& o);
+
+struct PlotCliOptions {
+  std::string run_json;
+  std::string out_dir;
+};
+int run_plot(const PlotCliOptions& o);
 
 }  // namespace coscad::cli

@@ -45,6 +45,12 @@ int main(int argc, char** argv) {
                        "run the case N times in this process and record each run's wall time "
                        "(solver.wall_time_repeats_s); the runs must agree to the bit, the first is written")
       ->check(CLI::Range(1, 1000));
+  simulate->add_option("--plot", simulate_opts.plot_dir,
+                       "draw the run's figures (PNG and SVG) into DIR/figures, as coscad plot does");
+  coscad::cli::PlotCliOptions plot_opts;
+  CLI::App* plot = app.add_subcommand("plot", "figures of a simulate run from its JSON and CSV (PNG and SVG)");
+  plot->add_option("run", plot_opts.run_json, "the run's JSON, written with --json FILE --csv FILE")->required();
+  plot->add_option("--out", plot_opts.out_dir, "folder for traces/ and figures/")->required();
   coscad::cli::MonteCarloCliOptions mc_opts;
   CLI::App* montecarlo = app.add_subcommand("montecarlo", "criteria statistics over lift-error realisations");
   add_case_options(montecarlo, mc_opts.common);
@@ -83,6 +89,14 @@ int main(int argc, char** argv) {
   sweep->add_option("--samples", sw_opts.samples, "Monte Carlo realisations per point (random lift error)");
   sweep->add_option("--seed", sw_opts.seed, "base seed of the realisations");
   sweep->add_option("--threads", sw_opts.threads, "worker threads (default: every core)")->check(CLI::Range(1, 1024));
+  coscad::cli::ProfileCliOptions pr_opts;
+  CLI::App* profile = app.add_subcommand("profile", "the cam's pitch curve and surface for manufacture (CSV, SVG)");
+  profile->add_option("case", pr_opts.common.case_file, "case file (TOML); default: the thesis's basic data");
+  profile->add_option("--set", pr_opts.common.assignments, "override a case key: key=value (repeatable)");
+  profile->add_option("--csv", pr_opts.common.csv, "write the profile points to FILE, or - for standard output");
+  profile->add_option("--svg", pr_opts.svg, "draw the cam, base circle, pitch curve and roller to FILE");
+  profile->add_option("--step", pr_opts.step_deg, "cam angle step in degrees (default 0.1)");
+  profile->add_option("--roller-at", pr_opts.roller_at_deg, "cam angle of the roller drawn in the SVG (default 0)");
   CLI::App* keys = app.add_subcommand("keys", "list every case key with its range, unit and thesis symbol");
   CLI::App* validate = app.add_subcommand("validate", "reproduce the thesis's tables and closed forms");
   validate->add_option("--suite", validate_opts.suites, "run only this suite (repeatable)");
@@ -107,6 +121,8 @@ int main(int argc, char** argv) {
     if (*compare) return coscad::cli::run_compare(cmp_opts);
     if (*jump_speed) return coscad::cli::run_jump_speed(js_opts);
     if (*sweep) return coscad::cli::run_sweep_command(sw_opts);
+    if (*profile) return coscad::cli::run_profile(pr_opts);
+    if (*plot) return coscad::cli::run_plot(plot_opts);
   } catch (const coscad::InputError& e) {
     std::cerr << "coscad: error: " << e.what() << '\n';
     return 2;

@@ -168,6 +168,9 @@ const std::vector<KeyDef>& registry() {
                        [](Case& c) -> double& { return c.model.cam.thickness_m; }));
     k.push_back(number("cam.offset_m", "m", {-10.0, 10.0, false, false}, "e",
                        [](Case& c) -> double& { return c.model.cam.offset_m; }));
+    // Cam geometry checks (issue 16).
+    k.push_back(number("cam.pressure_angle_limit_deg", "deg", {0.0, 90.0, true, false}, "",
+                       [](Case& c) -> double& { return c.model.cam.pressure_angle_limit_deg; }));
     k.push_back(number("cam.density_kg_per_m3", "kg/m^3", positive(1e5), "rho",
                        [](Case& c) -> double& { return c.model.cam.density_kg_per_m3; }));
     k.push_back(number("cam.contact_eta_m2_per_N", "m^2/N", positive(1e-6), "eta",

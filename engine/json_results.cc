@@ -181,6 +181,27 @@ nlohmann::json theory_to_json(const TheoryResult& r) {
   j["modal_frequencies_rad_per_s"] = r.modal_frequencies;
   j["spring_modes_rad_per_s"] = r.spring_modes;
   j["spring_modes_closed_form_rad_per_s"] = r.spring_modes_closed_form;
+  // The cam as cut (reference/cam_geometry.h): signed pressure angle per
+  // stroke, radii of curvature, undercut; each with the cam angle.
+  const CamGeometryReport& g = r.geometry.report;
+  nlohmann::json pa{{"base_circle", g.base_circle_pressure_deg}}, pa_at = nlohmann::json::object();
+  auto put_at = [](nlohmann::json& value, nlohmann::json& angle, const char* name, const std::optional<AtAngle>& a) {
+    if (a) value[name] = a->value, angle[name] = a->cam_angle_deg;
+  };
+  put_at(pa, pa_at, "rise_max", g.rise_pressure_max_deg);
+  put_at(pa, pa_at, "return_min", g.return_pressure_min_deg);
+  j["pressure_angle_deg"] = pa;
+  j["pressure_angle_cam_angle_deg"] = pa_at;
+  nlohmann::json rc = nlohmann::json::object(), rc_at = nlohmann::json::object();
+  put_at(rc, rc_at, "pitch_min", g.pitch_convex_min_m);
+  put_at(rc, rc_at, "surface_convex_min", g.surface_convex_min_m);
+  put_at(rc, rc_at, "surface_concave_min", g.surface_concave_min_m);
+  j["radius_of_curvature_m"] = rc;
+  j["radius_of_curvature_cam_angle_deg"] = rc_at;
+  j["undercut"] = g.undercut;
+  if (g.surface_doubles_back_deg) j["surface_doubles_back_cam_angle_deg"] = *g.surface_doubles_back_deg;
+  j["geometry_lift"] = r.geometry.machined ? "machined" : "ideal";
+  j["warnings"] = r.geometry.warnings;
   return j;
 }
 

@@ -45,7 +45,12 @@ std::vector<double> criterion_values(const std::vector<CriteriaSample>& samples,
   return v;
 }
 
-std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarloOptions& o) {
+namespace {
+constexpr const char* kRefusedName = "refused";
+}  // namespace
+
+std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarloOptions& o,
+                                               std::vector<std::string>* refused) {
   if (base.lift_error.mode != "simulated" && base.lift_error.mode != "inspection_sampled") {
     throw_input_error("lift_error.mode", "simulated or inspection_sampled for montecarlo (random realisations)",
                       "'" + base.lift_error.mode + "'");
@@ -63,7 +68,14 @@ std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarl
         Case c = base;
         c.lift_error.spec.seed = realisation_seed(o.seed, i);
         CriteriaSample s;
-        flatten(criteria_to_json(simulate_case(c).criteria), "", s);
+        try {
+          flatten(criteria_to_json(simulate_case(c).criteria), "", s);
+        } catch (const UndercutError& e) {
+          // A realisation whose machined cam cannot be cut: counted, left
+          // out of the statistics.
+          encoded[k] = nlohmann::json{{kRefusedName, e.what()}}.dump();
+          return;
+        }
         // Exact round trip of the doubles through JSON text (nlohmann
         // writes the shortest representation that reads back the same).
         encoded[k] = nlohmann::json(s).dump();
@@ -71,13 +83,20 @@ std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarl
       o.progress);
   std::vector<CriteriaSample> results;
   for (const std::string& text : gather_in_index_order(encoded, o.samples)) {
-    results.push_back(nlohmann::json::parse(text).get<CriteriaSample>());
+    const nlohmann::json j = nlohmann::json::parse(text);
+    if (j.contains(kRefusedName)) {
+      if (refused) refused->push_back(j[kRefusedName].get<std::string>());
+      continue;
+    }
+    results.push_back(j.get<CriteriaSample>());
   }
   return results;
 }
 
 nlohmann::json run_montecarlo(const Case& base, const MonteCarloOptions& o) {
-  const std::vector<CriteriaSample> results = montecarlo_samples(base, o);
+  std::vector<std::string> refused;
+  const std::vector<CriteriaSample> results = montecarlo_samples(base, o, &refused);
+  if (results.empty()) throw UndercutError("every realisation refused: " + refused.front());
   // Names present in every realisation (a criterion omitted for lack of a
   // segment is omitted in all of them).
   nlohmann::json criteria = nlohmann::json::object();
@@ -95,7 +114,9 @@ nlohmann::json run_montecarlo(const Case& base, const MonteCarloOptions& o) {
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     criteria[nlohmann::json::json_pointer(pointer)] = stats;
   }
-  return {{"samples", o.samples}, {"seed", o.seed}, {"case", case_to_json(base)}, {"criteria", criteria}};
+  nlohmann::json out{{"samples", o.samples}, {"seed", o.seed}, {"case", case_to_json(base)}, {"criteria", criteria}};
+  if (!refused.empty()) out["refused"] = {{"realisations", refused.size()}, {"first", refused.front()}};
+  return out;
 }
 
 }  // namespace coscad

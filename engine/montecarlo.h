@@ -33,7 +33,10 @@ nlohmann::json run_montecarlo(const Case& base, const MonteCarloOptions& options
 // The realisations themselves: per index, the numeric criteria by dotted
 // name ("rms_deviation_m_per_s2", "contact_force_N.rise_min", ...).
 using CriteriaSample = std::map<std::string, double>;
-std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarloOptions& options);
+// Realisations whose machined cam is refused (reference/cam_geometry.h)
+// are left out and their messages appended to `refused`, if given.
+std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarloOptions& options,
+                                               std::vector<std::string>* refused = nullptr);
 
 // Values of one criterion over the realisations that have it, in index order.
 std::vector<double> criterion_values(const std::vector<CriteriaSample>& samples, const std::string& name);

@@ -158,9 +158,11 @@ SimulationResult simulate_case(const Case& c) {
   validate_case(c);
   const auto start = std::chrono::steady_clock::now();
   const Excitation excitation = build_excitation(c);
+  const CamGeometryCheck geometry = require_cuttable_cam(c, excitation);
   const CamFollowerSystem system(c.model, excitation.lift);
   SimulationResult r;
   r.resolved = c;
+  r.warnings = geometry.warnings;
   r.derived = system.derived();
   r.lift_error_knots = excitation.knots.angle_rad.size();
   const double omega = system.derived().omega_rad_per_s;
@@ -235,15 +237,36 @@ std::string rk4_stability_warning(const Case& c) {
          "(a smaller step, or solver.method = rk45 or cvode)";
 }
 
+CamGeometryCheck check_cam_geometry(const Case& c, const Excitation& excitation) {
+  const CamProgram program(c.model.program);
+  const CamGeometry g = make_cam_geometry(c.model.cam);
+  CamGeometryCheck out;
+  out.machined = excitation.lift != nullptr;
+  out.report = analyse_cam_geometry(g, out.machined ? *excitation.lift : program, program);
+  out.warnings = pressure_angle_warnings(out.report, c.model.cam.pressure_angle_limit_deg);
+  return out;
+}
+
+CamGeometryCheck require_cuttable_cam(const Case& c, const Excitation& excitation) {
+  CamGeometryCheck out = check_cam_geometry(c, excitation);
+  if (out.report.refused()) throw UndercutError(undercut_message(make_cam_geometry(c.model.cam), out.report));
+  return out;
+}
+
 TheoryResult theory_case(const Case& c) {
   const CamFollowerSystem system(c.model);
+  CamGeometryCheck geometry = check_cam_geometry(c, build_excitation(c));
+  if (geometry.report.refused()) {
+    geometry.warnings.insert(geometry.warnings.begin(), undercut_message(make_cam_geometry(c.model.cam), geometry.report));
+  }
   return {c,
           system.derived(),
           theoretical_maxima(system),
           natural_frequencies(system),
           translational_modal_frequencies(system),
           spring_chain_modal_frequencies(c.model.spring),
-          spring_chain_closed_form_modes(c.model.spring)};
+          spring_chain_closed_form_modes(c.model.spring),
+          geometry};
 }
 
 }  // namespace coscad

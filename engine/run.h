@@ -13,6 +13,7 @@
 #include <string>
 
 #include "engine/case.h"
+#include "reference/cam_geometry.h"
 #include "reference/criteria.h"
 #include "reference/theoretical_characteristics.h"
 #include "solvers/ode_system.h"
@@ -79,6 +80,7 @@ struct SimulationResult {
   std::vector<Flight> flights;       // in the reported cycle, by lift-off
   std::size_t lift_error_knots = 0;  // discrete lift-error points (0: none)
   double wall_time_s = 0.0;
+  std::vector<std::string> warnings;  // pressure angles over cam.pressure_angle_limit_deg
 };
 
 // The lift that drives the model: the ideal program, or with
@@ -109,6 +111,18 @@ SimulationResult simulate_case(const Case& c);
 // warning to show before running.
 std::string rk4_stability_warning(const Case& c);
 
+// The cam as it is cut: the geometry of the machined lift when
+// the case has lift error (its one realisation), else of the ideal program.
+struct CamGeometryCheck {
+  CamGeometryReport report;
+  bool machined = false;
+  std::vector<std::string> warnings;  // pressure angles over the limit
+};
+CamGeometryCheck check_cam_geometry(const Case& c, const Excitation& excitation);
+// The same, throwing UndercutError for an undercut cam (the dynamics and
+// the studies refuse it).
+CamGeometryCheck require_cuttable_cam(const Case& c, const Excitation& excitation);
+
 struct TheoryResult {
   Case resolved;
   DerivedProperties derived;
@@ -117,6 +131,7 @@ struct TheoryResult {
   std::vector<double> modal_frequencies;             // translational, ascending
   std::array<double, 3> spring_modes;                // chain alone, eigensolver
   std::array<double, 3> spring_modes_closed_form;    // A.12
+  CamGeometryCheck geometry;
 };
 
 TheoryResult theory_case(const Case& c);

@@ -21,18 +21,32 @@ nlohmann::json run_sweep(const Case& base, const SweepOptions& o) {
     cases.push_back(c);
   }
   std::vector<nlohmann::json> points(cases.size());
+  // A point whose cam cannot be cut is reported as such; the others run.
+  std::vector<std::string> refused(cases.size());
   if (o.samples > 0) {
     // Monte Carlo parallelises over realisations; the points go one by one.
     for (std::size_t i = 0; i < cases.size(); ++i) {
       MonteCarloOptions mo{o.samples, o.seed, o.threads, {}};
-      points[i] = run_montecarlo(cases[i], mo)["criteria"];
+      try {
+        points[i] = run_montecarlo(cases[i], mo)["criteria"];
+      } catch (const UndercutError& e) {
+        refused[i] = e.what();
+      }
     }
   } else {
-    parallel_for(cases.size(), o.threads,
-                 [&](std::size_t i) { points[i] = criteria_to_json(simulate_case(cases[i]).criteria); });
+    parallel_for(cases.size(), o.threads, [&](std::size_t i) {
+      try {
+        points[i] = criteria_to_json(simulate_case(cases[i]).criteria);
+      } catch (const UndercutError& e) {
+        refused[i] = e.what();
+      }
+    });
   }
   nlohmann::json out{{"key", o.key}, {"values", o.values}, {"points", nlohmann::json::array()}};
-  for (std::size_t i = 0; i < cases.size(); ++i) out["points"].push_back({{"value", o.values[i]}, {"criteria", points[i]}});
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (refused[i].empty()) out["points"].push_back({{"value", o.values[i]}, {"criteria", points[i]}});
+    else out["points"].push_back({{"value", o.values[i]}, {"refused", refused[i]}});
+  }
   if (o.samples > 0) out["samples"] = o.samples, out["seed"] = o.seed;
   return out;
 }

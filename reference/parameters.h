@@ -17,6 +17,9 @@ struct CamParameters {
   double roller_diameter_m = 0.01905;       // 2 R_r
   double thickness_m = 0.00635;             // l, also the contact length
   double offset_m = 0.0;                    // e (the thesis uses e = 0)
+  // A warning, not a limit of the model: the usual design limit for a
+  // translating roller follower (cam design texts), checked per stroke.
+  double pressure_angle_limit_deg = 30.0;
   // Not given in the thesis; steel, which reproduces its M_c and I_c for the
   // cycloidal cam within about 1-2 % (model notes).
   double density_kg_per_m3 = 7850.0;

@@ -19,8 +19,12 @@ trace; "csv" is relative to DIR), or
                                  "axis": "left" | "right"}, ...]}
 
 Optional keys: "cycle" (integer; adds "CYCLE - N" at the top right, as in the
-thesis's Figs. 6.1-6.32), and for "sweep" "y_label" / "y_label_right" (axis
-labels; by default the labels of the series on that axis).
+thesis's Figs. 6.1-6.32), for "sweep" "y_label" / "y_label_right" (axis
+labels; by default the labels of the series on that axis), for the cam-angle
+kinds "flights" (a list of [lift-off, re-contact] cam angles in degrees, the
+follower's flights of `coscad simulate`'s JSON, drawn as hatched bands; a
+flight across the wrap, re-contact below lift-off, is drawn in two parts),
+and "svg" (true: also write DIR/figures/NAME.svg).
 
 It writes DIR/figures/NAME.png (900 x 500 px, 100 dpi) for each entry.  All
 inputs are read and checked before any figure is drawn; on a missing or
@@ -82,6 +86,7 @@ import matplotlib.transforms as mtransforms  # noqa: E402
 FIG_SIZE_IN = (9.0, 5.0)
 DPI = 100
 PNG_METADATA = {"Software": None}  # no version string, no timestamp
+SVG_METADATA = {"Date": None, "Creator": None}
 
 CAM_KINDS = ("acceleration", "contact_force", "torque_speed", "lift_error")
 KINDS = CAM_KINDS + ("sweep",)
@@ -99,6 +104,7 @@ OTHER_SEGMENT_COLOUR = "#b39ddb"
 SEGMENT_ALPHA = 0.10
 
 PRIMARY = "#1f4e99"
+FLIGHT_COLOUR = "#c51b7d"
 SECONDARY = "#b2182b"
 
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
@@ -156,6 +162,13 @@ def _check_entry(index_path, i, entry, seen):
         raise InputError(index_path, f"{where}: unknown kind \"{kind}\" (expected one of {', '.join(KINDS)})")
     if "cycle" in entry and not (isinstance(entry["cycle"], int) and not isinstance(entry["cycle"], bool)):
         raise InputError(index_path, f"{where}: \"cycle\" must be an integer")
+    flights = entry.get("flights", [])
+    if not isinstance(flights, list) or not all(
+            isinstance(f, list) and len(f) == 2 and all(_is_number(a) and 0 <= a <= 360 for a in f) for f in flights):
+        raise InputError(index_path, f"{where}: \"flights\" must be a list of [lift-off, re-contact] "
+                                     f"cam angles in 0..360 deg")
+    if "svg" in entry and not isinstance(entry["svg"], bool):
+        raise InputError(index_path, f"{where}: \"svg\" must be true or false")
     return where
 
 
@@ -277,7 +290,8 @@ def load_all(root):
     for i, entry in enumerate(index):
         where = _check_entry(index_path, i, entry, seen)
         job = {"name": entry["name"], "title": entry["title"], "kind": entry["kind"],
-               "cycle": entry.get("cycle")}
+               "cycle": entry.get("cycle"), "flights": entry.get("flights", []),
+               "svg": entry.get("svg", False)}
         if entry["kind"] == "sweep":
             job.update(_check_sweep(index_path, where, entry))
             job["x_label"] = entry["x_label"]
@@ -349,6 +363,17 @@ def _cam_axes(ax, data):
                   edgecolor="none", label=s) for s in seen]
 
 
+def _flight_bands(ax, flights):
+    """Hatched bands over the follower's flights; return a legend patch if any."""
+    for lift_off, recontact in flights:
+        parts = [(lift_off, recontact)] if recontact >= lift_off else [(lift_off, 360.0), (0.0, recontact)]
+        for lo, hi in parts:
+            ax.axvspan(lo, hi, facecolor="none", edgecolor=FLIGHT_COLOUR, hatch="///", linewidth=0, zorder=0.5)
+    if not flights:
+        return []
+    return [Patch(facecolor="none", edgecolor=FLIGHT_COLOUR, hatch="///", label="flight (contact lost)")]
+
+
 def _legend(ax, handles):
     """One-row legend under the plot, so it never hides a curve."""
     leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.11),
@@ -373,7 +398,7 @@ def draw(job):
         return fig
     d = job["data"]
     a = d["cam_angle_deg"]
-    bands = _cam_axes(ax, d)
+    bands = _cam_axes(ax, d) + _flight_bands(ax, job["flights"])
     if kind == "acceleration":
         h1, = ax.plot(a, d["follower_accel_m_per_s2"], "-", color=PRIMARY, linewidth=1.2,
                       label="follower acceleration")
@@ -435,15 +460,15 @@ def _draw_sweep(ax, job):
         _legend(ax, handles)
 
 
-def write_png(fig, path):
-    """Save fig as PNG at path atomically (temporary file + os.replace)."""
+def write_png(fig, path, fmt="png"):
+    """Save fig as PNG (or SVG) at path atomically (temporary file + os.replace)."""
     folder = os.path.dirname(path)
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
     try:
         with os.fdopen(fd, "wb") as f:
             # no fsync: the rename alone keeps a half-written file from ever
             # having the final name (fsync would cost ~0.2 s a figure here)
-            fig.savefig(f, format="png", dpi=DPI, metadata=PNG_METADATA)
+            fig.savefig(f, format=fmt, dpi=DPI, metadata=PNG_METADATA if fmt == "png" else SVG_METADATA)
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)
@@ -472,6 +497,13 @@ def make_figures(root):
         except OSError as e:
             raise InputError(out, f"cannot write: {e}")
         written.append(out)
+        if job["svg"]:
+            out_svg = os.path.join(fig_dir, job["name"] + ".svg")
+            try:
+                write_png(fig, out_svg, "svg")
+            except OSError as e:
+                raise InputError(out_svg, f"cannot write: {e}")
+            written.append(out_svg)
     return written
 
 

@@ -30,6 +30,7 @@ coscad_add_test(test_smoothing_spline test_smoothing_spline.cc)
 coscad_add_test(test_lift_error test_lift_error.cc)
 coscad_add_test(test_inspection_file test_inspection_file.cc)
 coscad_add_test(test_flights test_flights.cc)
+coscad_add_test(test_cam_geometry test_cam_geometry.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.
@@ -41,6 +42,12 @@ add_test(NAME cli_simulate_outputs COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_outputs
   -DCASES=${PROJECT_SOURCE_DIR}/data/cases -DISA=${COSCAD_ISA_RESOLVED}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_simulate_outputs.cmake)
+add_test(NAME cli_cam_geometry COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_cam_geometry
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_cam_geometry.cmake)
+add_test(NAME cli_plot COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plot
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_plot.cmake)
 add_test(NAME cli_compare COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
   -DSOURCE=${PROJECT_SOURCE_DIR}

@@ -3,18 +3,18 @@
 # JSON at 1, 2 and 4 threads.
 include("${CMAKE_CURRENT_LIST_DIR}/expect_same_files.cmake")
 file(REMOVE_RECURSE "${WORK}")
-file(MAKE_DIRECTORY "${WORK}")
+file(MAKE_DIRECTORY "${WORK}" "${WORK}/1" "${WORK}/2")
 
 function(run_twice name)
   foreach(i 1 2)
-    execute_process(COMMAND "${COSCAD}" simulate ${ARGN} --no-timing --json "${WORK}/${name}.${i}.json"
-      --csv "${WORK}/${name}.${i}.csv" RESULT_VARIABLE rc OUTPUT_QUIET)
+    execute_process(COMMAND "${COSCAD}" simulate ${ARGN} --no-timing --json "${WORK}/${i}/${name}.json"
+      --csv "${WORK}/${i}/${name}.csv" RESULT_VARIABLE rc OUTPUT_QUIET)
     if(NOT rc EQUAL 0)
       message(FATAL_ERROR "simulate ${ARGN} failed")
     endif()
   endforeach()
   foreach(ext json csv)
-    expect_same_files("${WORK}/${name}.1.${ext}" "${WORK}/${name}.2.${ext}" "${name}: two runs gave different ${ext}")
+    expect_same_files("${WORK}/1/${name}.${ext}" "${WORK}/2/${name}.${ext}" "${name}: two runs gave different ${ext}")
   endforeach()
 endfunction()
 

@@ -1,0 +1,67 @@
+# The cam as a part on the command line: the fast cam of issue 16 is refused
+# with exit 2 and nothing written; a steep cam warns and runs; coscad
+# profile writes its CSV and SVG; a jump is told flight by flight.
+function(expect_parts text label)
+  foreach(part ${ARGN})
+    string(FIND "${text}" "${part}" pos)
+    if(pos EQUAL -1)
+      message(FATAL_ERROR "${label} lacks '${part}': ${text}")
+    endif()
+  endforeach()
+endfunction()
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+set(fast --set cam.base_circle_diameter_m=0.02 --set program.segment.1.end_deg=30
+  --set program.segment.2.end_deg=60 --set program.segment.3.end_deg=90
+  --set program.segment.4.end_deg=120 --set program.segment.5.end_deg=360)
+execute_process(COMMAND "${COSCAD}" simulate ${fast} --json "${WORK}/fast.json" --csv "${WORK}/fast.csv"
+  RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 2 OR EXISTS "${WORK}/fast.json" OR EXISTS "${WORK}/fast.csv")
+  message(FATAL_ERROR "fast cam: exit ${rc} (expected 2 and no output): ${err}")
+endif()
+expect_parts("${err}" "fast cam message" "undercut" "cam angle 94.25 deg" "9.525 mm" "larger base circle")
+string(REGEX MATCHALL "\n" lines "${err}")
+list(LENGTH lines n)
+if(NOT n EQUAL 1)
+  message(FATAL_ERROR "fast cam: expected one line, got ${n}: ${err}")
+endif()
+execute_process(COMMAND "${COSCAD}" simulate --set cam.base_circle_diameter_m=0.02 --set solver.output_step_deg=1
+  --json "${WORK}/steep.json" RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+string(FIND "${err}" "warning: the pressure angle on the rise reaches 38.86 deg" pos)
+if(NOT rc EQUAL 0 OR pos EQUAL -1 OR NOT EXISTS "${WORK}/steep.json")
+  message(FATAL_ERROR "20 mm base circle: exit ${rc}, expected a warning and a run: ${err}")
+endif()
+execute_process(COMMAND "${COSCAD}" theory ${fast} --json "${WORK}/theory.json" RESULT_VARIABLE rc ERROR_QUIET OUTPUT_QUIET)
+file(READ "${WORK}/theory.json" t)
+string(JSON undercut GET "${t}" undercut)
+string(JSON pitch GET "${t}" radius_of_curvature_m pitch_min)
+if(NOT rc EQUAL 0 OR NOT undercut STREQUAL "ON")
+  message(FATAL_ERROR "theory of the fast cam: exit ${rc}, undercut ${undercut}, pitch_min ${pitch}")
+endif()
+execute_process(COMMAND "${COSCAD}" profile --csv "${WORK}/profile.csv" --svg "${WORK}/profile.svg" --roller-at 90
+  RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "profile failed: ${rc}")
+endif()
+file(STRINGS "${WORK}/profile.csv" rows REGEX "^[0-9]")
+list(LENGTH rows n)
+# One row per 0.1 degree.
+if(NOT n EQUAL 3600)
+  message(FATAL_ERROR "profile.csv has ${n} rows, expected 3600")
+endif()
+file(READ "${WORK}/profile.svg" svg)
+expect_parts("${svg}" "profile.svg" "<svg" "<polygon" "<circle" "</svg>")
+execute_process(COMMAND "${COSCAD}" profile --step 7 --csv "${WORK}/bad.csv" RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR EXISTS "${WORK}/bad.csv")
+  message(FATAL_ERROR "profile --step 7: exit ${rc}: ${err}")
+endif()
+# A run that loses contact says so, one line per flight, and lists the
+# flights in the JSON.
+execute_process(COMMAND "${COSCAD}" simulate --set speed_rpm=2200 --json "${WORK}/jump.json"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+string(FIND "${out}" "flight 2: lift-off on the return at cam" pos)
+file(READ "${WORK}/jump.json" j)
+string(JSON nf LENGTH "${j}" flights)
+if(NOT rc EQUAL 0 OR pos EQUAL -1 OR NOT nf EQUAL 2)
+  message(FATAL_ERROR "simulate at 2200 rpm: exit ${rc}, ${nf} flights in the JSON:\n${out}")
+endif()
