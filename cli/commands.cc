@@ -74,7 +74,7 @@ std::string flight_text(const SimulationResult& r, std::size_t index) {
 // The figures of one simulate run (coscad plot, simulate --plot): the trace
 // goes to DIR/traces/run.csv, the figure list to DIR/traces/index.json, and
 // reports/make_figures.py (the report's drawing code) writes
-// DIR/figures/NAME.png and .svg. Flights are marked at their drive angles,
+// DIR/figures/NAME.png and .svg, and DIR/report.html shows them. Flights are marked at their drive angles,
 // the trace's cam_angle_deg axis.
 void write_plots(const std::string& dir, const std::string& csv_text, const nlohmann::json& run) {
   nlohmann::json flights = nlohmann::json::array();
@@ -111,6 +111,14 @@ void write_plots(const std::string& dir, const std::string& csv_text, const nloh
     text << in.rdbuf();
     throw std::runtime_error("plot: reports/make_figures.py failed: " + text.str());
   }
+  // One page that shows them all (DIR/report.html).
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>coscad run: " + label +
+                     "</title></head>\n<body>\n<h1>coscad simulate: " + label + "</h1>\n";
+  for (const auto& [kind, title] : kinds) {
+    html += std::string("<h2>") + title + "</h2>\n<p><img src=\"figures/" + kind + ".png\" alt=\"" + title +
+            "\" width=\"900\" height=\"500\"> <a href=\"figures/" + kind + ".svg\">SVG</a></p>\n";
+  }
+  write_output(dir + "/report.html", html + "</body></html>\n");
 }
 
 }  // namespace

@@ -46,7 +46,7 @@ add_test(NAME cli_cam_geometry COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_cam_geometry
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_cam_geometry.cmake)
 add_test(NAME cli_plot COMMAND ${CMAKE_COMMAND}
-  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plot
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plot -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_plot.cmake)
 add_test(NAME cli_compare COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare

@@ -50,3 +50,11 @@ execute_process(COMMAND "${COSCAD}" plot "${WORK}/lone.json" --out "${WORK}/lone
 if(NOT rc EQUAL 2 OR EXISTS "${WORK}/lone")
   message(FATAL_ERROR "plot of a JSON without trace_csv: exit ${rc}: ${err}")
 endif()
+# The page of the figures in a browser (tests/report_browser_test.sh): all
+# four load, no link is broken, and a screenshot is taken.
+execute_process(COMMAND bash "${SOURCE}/tests/report_browser_test.sh" "${WORK}/plot"
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REGEX MATCH "browser check: ([0-9]+) images loaded" m "${out}")
+if(NOT rc EQUAL 0 OR NOT m OR NOT CMAKE_MATCH_1 EQUAL 4 OR NOT EXISTS "${WORK}/plot/screenshot.png")
+  message(FATAL_ERROR "browser check of the plot page failed:\n${out}\n${err}")
+endif()
