@@ -58,6 +58,7 @@ add_library(coscad_reference
   reference/cam_program.cc
   reference/parameters.cc
   reference/kinematics.cc
+  reference/cam_geometry.cc
   reference/contact.cc
   reference/return_spring.cc
   reference/cam_follower_system.cc
@@ -89,6 +90,7 @@ add_library(coscad_engine
   engine/case_keys.cc
   engine/case_file.cc
   engine/run.cc
+  engine/flights.cc
   engine/json_results.cc
   engine/output_file.cc
   engine/trace_csv.cc

@@ -202,6 +202,9 @@ const std::vector<KeyDef>& registry() {
                        [](Case& c) -> double& { return c.model.cam.thickness_m; }));
     k.push_back(number("cam.offset_m", "m", {-10.0, 10.0, false, false}, "e",
                        [](Case& c) -> double& { return c.model.cam.offset_m; }));
+    // Cam geometry checks (issue 16).
+    k.push_back(number("cam.pressure_angle_limit_deg", "deg", {0.0, 90.0, true, false}, "",
+                       [](Case& c) -> double& { return c.model.cam.pressure_angle_limit_deg; }));
     k.push_back(number("cam.density_kg_per_m3", "kg/m^3", positive(1e5), "rho",
                        [](Case& c) -> double& { return c.model.cam.density_kg_per_m3; }));
     k.push_back(number("cam.contact_eta_m2_per_N", "m^2/N", positive(1e-6), "eta",
@@ -636,7 +639,13 @@ void validate_case(const Case& c) {
 
 std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& c) {
   std::vector<std::pair<std::string, CaseValue>> v;
-  for (const KeyDef& d : registry()) v.emplace_back(d.key, d.get(c));
+  for (const KeyDef& d : registry()) {
+    CaseValue value = d.get(c);
+    // An unset optional number reads back as the text of its default rule
+    // (for `coscad keys`); the echo leaves it out, so it reads back unset.
+    if (std::holds_alternative<std::string>(value) && d.type != Type::text) continue;
+    v.emplace_back(d.key, std::move(value));
+  }
   return v;
 }
 

@@ -53,7 +53,8 @@ void validate_case(const Case& c);
 // JSON echo writes them as integers.
 bool is_integer_key(const std::string& key);
 
-// Resolved scalar values in document order, for the JSON echo of a case.
+// Resolved scalar values in document order, for the JSON echo of a case
+// (unset optional numbers left out).
 std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& c);
 
 }  // namespace coscad

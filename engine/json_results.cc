@@ -25,6 +25,38 @@ void put(nlohmann::json& j, const char* name, const std::optional<T>& v) {
   if (v) j[name] = *v;
 }
 
+// The flights (engine/flights.h), one object each; a flight without a
+// re-contact in the reported cycle has only its lift-off.
+nlohmann::json flights_to_json(const SimulationResult& r) {
+  nlohmann::json out = nlohmann::json::array();
+  const auto& segments = r.resolved.model.program.segments;
+  for (const Flight& f : r.flights) {
+    nlohmann::json j{{"lift_off", {{"time_s", f.lift_off_time_s},
+                                   {"cam_angle_deg", f.lift_off_cam_angle_deg},
+                                   {"drive_angle_deg", f.lift_off_drive_angle_deg},
+                                   {"segment", f.lift_off_segment + 1},
+                                   {"kind", segment_kind_name(segments[f.lift_off_segment].kind)}}},
+                     {"landed", f.landed}};
+    if (f.landed) {
+      j["recontact"] = {{"time_s", f.recontact_time_s},
+                        {"cam_angle_deg", f.recontact_cam_angle_deg},
+                        {"drive_angle_deg", f.recontact_drive_angle_deg},
+                        {"segment", f.recontact_segment + 1},
+                        {"kind", segment_kind_name(segments[f.recontact_segment].kind)},
+                        {"next_cycle", f.wraps}};
+      j["duration_s"] = f.duration_s;
+      j["duration_deg"] = f.duration_deg;
+      j["separation_max_m"] = f.separation_max_m;
+      j["separation_max_cam_angle_deg"] = f.separation_max_cam_angle_deg;
+      j["recontact_velocity_m_per_s"] = f.recontact_velocity_m_per_s;
+      j["landing_force_max_N"] = f.landing_force_max_N;
+      j["landing_force_max_cam_angle_deg"] = f.landing_force_max_cam_angle_deg;
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json case_to_json(const Case& c) {
@@ -164,6 +196,7 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
   }
   if (r.state_size > 0) {
     j["events"] = {{"lift_off_deg", lift_off}, {"recontact_deg", recontact}, {"per_segment", per_segment}};
+    j["flights"] = flights_to_json(r);
   }
   return j;
 }
@@ -188,6 +221,27 @@ nlohmann::json theory_to_json(const TheoryResult& r) {
   j["spring_modes_rad_per_s"] = r.spring_modes;
   j["spring_modes_closed_form_rad_per_s"] = r.spring_modes_closed_form;
   add_program_reports(j, r.table_fits, r.program_warnings);
+  // The cam as cut (reference/cam_geometry.h): signed pressure angle per
+  // stroke, radii of curvature, undercut; each with the cam angle.
+  const CamGeometryReport& g = r.geometry.report;
+  nlohmann::json pa{{"base_circle", g.base_circle_pressure_deg}}, pa_at = nlohmann::json::object();
+  auto put_at = [](nlohmann::json& value, nlohmann::json& angle, const char* name, const std::optional<AtAngle>& a) {
+    if (a) value[name] = a->value, angle[name] = a->cam_angle_deg;
+  };
+  put_at(pa, pa_at, "rise_max", g.rise_pressure_max_deg);
+  put_at(pa, pa_at, "return_min", g.return_pressure_min_deg);
+  j["pressure_angle_deg"] = pa;
+  j["pressure_angle_cam_angle_deg"] = pa_at;
+  nlohmann::json rc = nlohmann::json::object(), rc_at = nlohmann::json::object();
+  put_at(rc, rc_at, "pitch_min", g.pitch_convex_min_m);
+  put_at(rc, rc_at, "surface_convex_min", g.surface_convex_min_m);
+  put_at(rc, rc_at, "surface_concave_min", g.surface_concave_min_m);
+  j["radius_of_curvature_m"] = rc;
+  j["radius_of_curvature_cam_angle_deg"] = rc_at;
+  j["undercut"] = g.undercut;
+  if (g.surface_doubles_back_deg) j["surface_doubles_back_cam_angle_deg"] = *g.surface_doubles_back_deg;
+  j["geometry_lift"] = r.geometry.machined ? "machined" : "ideal";
+  j["warnings"] = r.geometry.warnings;
   return j;
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "engine/case_keys.h"
+#include "engine/flights.h"
 #include "engine/inspection_file.h"
 #include "engine/lift_table_file.h"
 #include "reference/input_error.h"
@@ -104,7 +105,12 @@ class Recorder {
     const char* kind = k == CamFollowerSystem::kFrictionEvent ? "friction_reversal"
                        : direction < 0                       ? "lift_off"
                                                              : "recontact";
-    r_.events.push_back({kind, t, wrap_angle(x[0]) * 180.0 / std::numbers::pi, system_.program().segment_index(x[0])});
+    const double deg = 180.0 / std::numbers::pi;
+    const std::size_t n = system_.degrees_of_freedom();
+    const double drive = std::fmod(system_.derived().omega_rad_per_s * t * deg, 360.0);
+    // Closing velocity d(s + y1 - y2)/dt = s'(theta) theta' + y1' - y2'.
+    const double closing = system_.lift().at(x[0]).ds * x[n] + x[n + 1] - x[n + 2];
+    r_.events.push_back({kind, t, wrap_angle(x[0]) * deg, system_.program().segment_index(x[0]), drive, closing});
   }
 
  private:
@@ -165,9 +171,11 @@ SimulationResult simulate_case(const Case& given) {
   validate_case(c);
   const auto start = std::chrono::steady_clock::now();
   const Excitation excitation = build_excitation(c);
+  const CamGeometryCheck geometry = require_cuttable_cam(c, excitation);
   const CamFollowerSystem system(c.model, excitation.lift);
   SimulationResult r;
   r.resolved = c;
+  r.warnings = geometry.warnings;
   r.derived = system.derived();
   r.lift_error_knots = excitation.knots.angle_rad.size();
   r.table_fits = system.program().table_fits();
@@ -222,6 +230,7 @@ SimulationResult simulate_case(const Case& given) {
   }
   r.criteria = compute_criteria(r.cycle, system.program(), omega);
   r.criteria.max_rate_of_deviation_mm_per_deg = excitation.max_rate_of_deviation_mm_per_deg;
+  r.flights = find_flights(r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }
@@ -245,10 +254,30 @@ std::string rk4_stability_warning(const Case& given) {
          "(a smaller step, or solver.method = rk45 or cvode)";
 }
 
+CamGeometryCheck check_cam_geometry(const Case& c, const Excitation& excitation) {
+  const CamProgram program(c.model.program);
+  const CamGeometry g = make_cam_geometry(c.model.cam);
+  CamGeometryCheck out;
+  out.machined = excitation.lift != nullptr;
+  out.report = analyse_cam_geometry(g, out.machined ? *excitation.lift : program, program);
+  out.warnings = pressure_angle_warnings(out.report, c.model.cam.pressure_angle_limit_deg);
+  return out;
+}
+
+CamGeometryCheck require_cuttable_cam(const Case& c, const Excitation& excitation) {
+  CamGeometryCheck out = check_cam_geometry(c, excitation);
+  if (out.report.refused()) throw UndercutError(undercut_message(make_cam_geometry(c.model.cam), out.report));
+  return out;
+}
+
 TheoryResult theory_case(const Case& given) {
   Case c = given;
   load_case_tables(c);
   const CamFollowerSystem system(c.model);
+  CamGeometryCheck geometry = check_cam_geometry(c, build_excitation(c));
+  if (geometry.report.refused()) {
+    geometry.warnings.insert(geometry.warnings.begin(), undercut_message(make_cam_geometry(c.model.cam), geometry.report));
+  }
   return {c,
           system.derived(),
           theoretical_maxima(system),
@@ -257,7 +286,8 @@ TheoryResult theory_case(const Case& given) {
           spring_chain_modal_frequencies(c.model.spring),
           spring_chain_closed_form_modes(c.model.spring),
           system.program().table_fits(),
-          system.program().warnings()};
+          system.program().warnings(),
+          geometry};
 }
 
 }  // namespace coscad

@@ -33,6 +33,9 @@ TraceColumns trace_columns(const SimulationResult& r) {
                                 "y6_dot_m_per_s"};
   for (std::size_t i = 0; i < dof; ++i) t.names.push_back(names[i]);
   for (std::size_t i = 0; i < dof; ++i) t.names.push_back(rates[i]);
+  // drive_angle_deg repeats cam_angle_deg (kept for existing readers) under
+  // a name that says which angle it is.
+  t.names.push_back("drive_angle_deg");
   const std::size_t rows = r.cycle.size();
   t.values.assign(t.names.size(), {});
   for (std::size_t c = 0; c < t.names.size(); ++c) {
@@ -66,6 +69,7 @@ TraceColumns trace_columns(const SimulationResult& r) {
     }
     t.segment.push_back(segment_kind_name(r.resolved.model.program.segments[s.segment].kind));
     for (std::size_t i = 0; i < n; ++i) t.values[fixed + i].push_back(r.states[k * n + i]);
+    t.values.back().push_back(row[1]);
   }
   return t;
 }
