@@ -139,7 +139,7 @@ int run_validate(const ValidateOptions& o) {
       tables.push_back(TableResult{f.id, f.title, "joint", f.spec_file, {f.check}});
     }
   }
-  ReportMetadata meta{COSCAD_VERSION, 0.0, "coscad validation report", git_commit(), kRunNotes, {}, {}};
+  ReportMetadata meta{COSCAD_VERSION, 0.0, "coscad validation report", git_commit(), kRunNotes, {}, {}, {}};
   if (!o.report_dir.empty()) {
     if (show_progress) fmt::print(stderr, "drawing the report's figures\n");
     std::vector<FigureRequest> extra;
@@ -213,7 +213,7 @@ int run_compare(const CompareOptions& o) {
   const std::string bench = o.benchmark_dir.empty() ? default_data_dir() + "/benchmark" : o.benchmark_dir;
   const BenchmarkComparison cmp = compare_with_benchmark(bench, o.results_dir, o.require_all);
   ReportMetadata meta{COSCAD_VERSION, 0.0, "coscad benchmark comparison: " + o.results_dir,
-                      git_commit(), "References: data/benchmark/README.md.", {}, {}};
+                      git_commit(), "References: data/benchmark/README.md.", {}, {}, {}};
   meta.intro_tables = compare_tables(cmp, bench);
   std::string text = "case summary:\n";
   std::size_t missing = 0;
