@@ -67,7 +67,7 @@ void print_table(std::FILE* rows, const TableResult& t) {
 int print_and_report(const std::vector<TableResult>& tables, const std::vector<JointFamilyResult>& joint,
                      const std::string& json, const std::string& report_dir, ReportMetadata meta,
                      std::chrono::steady_clock::time_point start, bool timing,
-                     const std::string& before_totals = "") {
+                     const std::string& before_totals = "", const nlohmann::json& extra_json = {}) {
   // Rows go to stdout unless stdout carries the JSON.
   std::FILE* rows = json == "-" ? stderr : stdout;
   std::size_t passed = 0, failed = 0, explained = 0;
@@ -86,6 +86,7 @@ int print_and_report(const std::vector<TableResult>& tables, const std::vector<J
                      {"failed", failed},
                      {"explained", explained}};
     if (!joint.empty()) j["joint"] = joint_to_json(joint);
+    if (extra_json.is_object()) j.update(extra_json);
     if (timing) j["wall_time_s"] = wall;
     write_output(json, j.dump(2) + "\n");
   }
@@ -225,7 +226,28 @@ int run_compare(const CompareOptions& o) {
                                                    s.failed, optional_number(s.largest_tolerance_share, "{:.3g}")));
   }
   if (missing) text += fmt::format("{} of {} cases not submitted\n", missing, cmp.cases.size());
-  return print_and_report(cmp.tables, {}, o.json, o.report_dir, meta, start, true, text);
+  // The per-case summary in the JSON too: {"cases": [{"name", "submitted",
+  // "passed", "failed", "largest_deviation", "largest_tolerance_share",
+  // "sampling", "cost"}]}; absent numbers are left out.
+  nlohmann::json cases = nlohmann::json::array();
+  for (const BenchmarkCaseSummary& s : cmp.cases) {
+    nlohmann::json c{{"name", s.name}, {"submitted", s.submitted}};
+    if (s.submitted) {
+      c["passed"] = s.passed;
+      c["failed"] = s.failed;
+      c["sampling"] = s.sampling;
+      if (s.largest_deviation) c["largest_deviation"] = *s.largest_deviation;
+      if (s.largest_tolerance_share) c["largest_tolerance_share"] = *s.largest_tolerance_share;
+      nlohmann::json cost = nlohmann::json::object();
+      if (s.cpu_time_s) cost["cpu_time_s"] = *s.cpu_time_s;
+      if (s.steps) cost["steps"] = *s.steps;
+      if (s.rhs_evaluations) cost["rhs_evaluations"] = *s.rhs_evaluations;
+      if (!cost.empty()) c["cost"] = cost;
+    }
+    cases.push_back(c);
+  }
+  return print_and_report(cmp.tables, {}, o.json, o.report_dir, meta, start, true, text,
+                          nlohmann::json{{"cases", cases}, {"not_submitted", missing}});
 }
 
 }  // namespace coscad::cli
