@@ -1,6 +1,6 @@
 // The follower's flights in the reported cycle, from the located lift-off
 // and re-contact events (coscad simulate: the `flights` array and one text
-// line per flight).
+// line per flight). Defined in docs/model.md section 11.4.
 #pragma once
 
 #include <vector>

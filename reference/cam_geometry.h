@@ -1,6 +1,7 @@
 // The cam as a manufactured part (issue 16): pressure angle per stroke,
 // radius of curvature of the pitch curve and of the cam surface, the
-// undercut test, and the profile's coordinates for manufacture.
+// undercut test, and the profile's coordinates for manufacture. Defined in
+// docs/model.md section 6.1.
 //
 // Conventions (docs/geometry.md): the cam turns counter-clockwise at +w in
 // the fixed frame, theta the cam angle; the follower moves along a vertical

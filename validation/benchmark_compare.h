@@ -11,7 +11,8 @@
 // grid-independent extrema (located on a 0.001 degree dense output), which
 // any finer grid approaches; a submission's own "extrema" object is always
 // compared with the extrema. Every comparison is a CheckResult, so the
-// report and the exit status work as for validate.
+// report and the exit status work as for validate. The sampling and the
+// extrema are defined in docs/model.md section 12.1.
 #pragma once
 
 #include <optional>

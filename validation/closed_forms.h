@@ -1,5 +1,5 @@
 // Textbook closed forms against the model in configurations that reduce to
-// them (studies of the "analytic" suite).
+// them (studies of the "analytic" suite; docs/model.md section 17.1).
 //
 //   rigid_jump          the rigid-follower jump speed. A rigid follower of
 //                       mass M held on the cam by a spring of rate k and

@@ -20,7 +20,8 @@
 // (a value equal to its reference counts 0; any other against a reference
 // 0 counts 1; a value missing from a realisation counts 1). Realisations'
 // values are rounded to the decimals the thesis prints for that value, so
-// they are compared as the thesis's were printed.
+// they are compared as the thesis's were printed. Specified in
+// docs/model.md section 15.1.
 #pragma once
 
 #include <cstdint>

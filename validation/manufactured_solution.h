@@ -24,7 +24,8 @@
 // f equals the documented one, and the integrators are convergent.
 //
 // The source lives here, in validation code: the model never sees it.
-// ManufacturedSystem wraps the model (its rhs, then + S).
+// ManufacturedSystem wraps the model (its rhs, then + S). Specified in
+// docs/model.md section 17.2.
 #pragma once
 
 #include <array>
