@@ -13,11 +13,11 @@
 namespace coscad {
 
 struct SolverSettings {
-  std::string method = "rk4";  // rk4 (the thesis's), rk45 or cvode
+  std::string method = "rk4";  // rk4 (the thesis's), rk45, dop853 or cvode
   double step_deg = 0.1;       // RK4 step; section 5.2: 0.1 degree of cam angle
   double output_step_deg = 0.1;  // the output grid every solver reports on
-  double rtol = 1e-8;          // rk45, cvode
-  double atol = 1e-12;         // rk45, cvode; every state (rad, m, rad/s, m/s)
+  double rtol = 1e-8;          // rk45, dop853, cvode
+  double atol = 1e-12;         // rk45, dop853, cvode; every state (rad, m, rad/s, m/s)
   std::string cvode_method = "bdf";  // bdf or adams
   // rk45's step-size controller: Lund stabilisation beta of the PI form
   // (solvers/rk45_integrator.h); 0.04 is DOPRI5's, 0 the plain I controller

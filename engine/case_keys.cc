@@ -351,7 +351,7 @@ const std::vector<KeyDef>& registry() {
       k.push_back(d);
     }
     {
-      KeyDef d{"solver.method", Type::text, "", {}, {"rk4", "rk45", "cvode"}, "", {}, {}};
+      KeyDef d{"solver.method", Type::text, "", {}, {"rk4", "rk45", "cvode", "dop853"}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) { c.solver.method = std::get<std::string>(v); };
       d.get = [](const Case& c) -> CaseValue { return c.solver.method; };
       k.push_back(d);
@@ -360,9 +360,9 @@ const std::vector<KeyDef>& registry() {
                        [](Case& c) -> double& { return c.solver.step_deg; }));
     k.push_back(number("solver.output_step_deg", "deg", positive(10.0), "output grid",
                        [](Case& c) -> double& { return c.solver.output_step_deg; }));
-    k.push_back(number("solver.rtol", "(relative, rk45 and cvode)", {0.0, 0.1, true, false}, "",
+    k.push_back(number("solver.rtol", "(relative, rk45, dop853 and cvode)", {0.0, 0.1, true, false}, "",
                        [](Case& c) -> double& { return c.solver.rtol; }));
-    k.push_back(number("solver.atol", "(absolute, every state in SI, rk45 and cvode)", {0.0, 1.0, true, false}, "",
+    k.push_back(number("solver.atol", "(absolute, every state in SI, rk45, dop853 and cvode)", {0.0, 1.0, true, false}, "",
                        [](Case& c) -> double& { return c.solver.atol; }));
     k.push_back(number("solver.rk45_beta", "(dimensionless; rk45 step-size controller: 0.04 DOPRI5's PI, 0 the I controller of scipy and ode45)",
                        {0.0, 0.2, false, false}, "",

@@ -14,6 +14,7 @@
 #include "reference/modal_analysis.h"
 #include "reference/return_spring.h"
 #include "solvers/cvode_integrator.h"
+#include "solvers/dop853_integrator.h"
 #include "solvers/rk45_integrator.h"
 #include "solvers/rk4_integrator.h"
 
@@ -163,6 +164,17 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
   }
 }
 
+// The case's tolerances for an explicit Runge-Kutta integrator (rk45,
+// dop853), with room for the longest runs' step counts.
+template <class Options>
+Options explicit_rk_options(const SolverSettings& s) {
+  Options o;
+  o.rtol = s.rtol;
+  o.atol = s.atol;
+  o.max_steps = 100'000'000;
+  return o;
+}
+
 }  // namespace
 
 SimulationResult simulate_case(const Case& given) {
@@ -208,12 +220,12 @@ SimulationResult simulate_case(const Case& given) {
       };
       try {
         if (c.solver.method == "rk45") {
-          Rk45Options o;
-          o.rtol = c.solver.rtol;
-          o.atol = c.solver.atol;
+          Rk45Options o = explicit_rk_options<Rk45Options>(c.solver);
           o.beta = c.solver.rk45_beta;
-          o.max_steps = 100'000'000;
           r.stats = Rk45Integrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
+        } else if (c.solver.method == "dop853") {
+          const Dop853Options o = explicit_rk_options<Dop853Options>(c.solver);
+          r.stats = Dop853Integrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
         } else {
           CvodeOptions o;
           o.method = c.solver.cvode_method == "adams" ? CvodeMethod::adams : CvodeMethod::bdf;
@@ -251,7 +263,7 @@ std::string rk4_stability_warning(const Case& given) {
   return "solver.step_deg = " + format_number(c.solver.step_deg) + " deg is a time step of " + format_number(h) +
          " s; the stiffest mode (" + format_number(w_max) + " rad/s) gives h w = " + format_number(hw) +
          (hw >= kLimit ? ", beyond" : ", close to") + " RK4's stability limit 2.83: expect a diverging or badly damped run "
-         "(a smaller step, or solver.method = rk45 or cvode)";
+         "(a smaller step, or solver.method = rk45, dop853 or cvode)";
 }
 
 CamGeometryCheck check_cam_geometry(const Case& c, const Excitation& excitation) {

@@ -43,7 +43,7 @@ expect_failure("coscad: warning: solver.step_deg = 0.5 deg is a time step of"
   simulate --set solver.step_deg=0.5 --set solver.output_step_deg=0.5 --json out.json --csv out.csv)
 expect_failure("coscad: error: solver rk4: state 2 is not finite at t = "
   simulate --set solver.step_deg=0.5 --set solver.output_step_deg=0.5 --json out.json --csv out.csv)
-expect_failure("coscad: error: --set: solver.rtol: expected a number in (0, 0.1] (relative, rk45 and cvode), got -1"
+expect_failure("coscad: error: --set: solver.rtol: expected a number in (0, 0.1] (relative, rk45, dop853 and cvode), got -1"
   simulate --set solver.method=rk45 --set solver.rtol=-1 --json out.json)
 expect_failure("coscad: error: study: expected one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured rigid_jump residual_vibration spring_modes, got 'fourier'"
   study fourier --json out.json)

@@ -45,10 +45,10 @@ const std::vector<BadSet> kBadAssignments = {
      "--set: program.motion: expected one of parabolic simple_harmonic cycloidal modified_trapezoidal "
      "polynomial_345 polynomial_4567 modified_sine user_polynomial table, got 'cubic'"},
     {"spring.surge=maybe", "--set: spring.surge: expected true or false, got the text 'maybe'"},
-    {"solver.method=euler", "--set: solver.method: expected one of rk4 rk45 cvode, got 'euler'"},
-    {"solver.rtol=0", "--set: solver.rtol: expected a number in (0, 0.1] (relative, rk45 and cvode), got 0"},
+    {"solver.method=euler", "--set: solver.method: expected one of rk4 rk45 cvode dop853, got 'euler'"},
+    {"solver.rtol=0", "--set: solver.rtol: expected a number in (0, 0.1] (relative, rk45, dop853 and cvode), got 0"},
     {"solver.atol=-1e-9",
-     "--set: solver.atol: expected a number in (0, 1] (absolute, every state in SI, rk45 and cvode), got -1e-09"},
+     "--set: solver.atol: expected a number in (0, 1] (absolute, every state in SI, rk45, dop853 and cvode), got -1e-09"},
     {"solver.cvode_method=gear", "--set: solver.cvode_method: expected one of bdf adams, got 'gear'"},
     {"solver.rk45_beta=0.3", "--set: solver.rk45_beta: expected a number in [0, 0.2] (dimensionless; rk45 step-size controller: 0.04 DOPRI5's PI, 0 the I controller of scipy and ode45), got 0.3"},
     {"lift_error.smoothing=-1",

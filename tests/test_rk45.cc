@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "solvers/rk45_integrator.h"
+#include "tests/ode_test_systems.h"
 #include "tests/plain_view.h"
 
 using namespace coscad;
@@ -22,20 +23,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kGravity = 9.81;  // m/s^2
 
-// x'' = -w^2 x as (q, v); closed form from (1, 0): q = cos(w t), v = -w sin(w t).
-struct Oscillator {
-  double w = 2.0 * kPi;
-  std::size_t size() const { return 2; }
-  void rhs(double, std::span<const double> x, std::span<double> dx) const {
-    dx[0] = x[1];
-    dx[1] = -w * w * x[0];
-  }
-};
-
-// Error in the energy norm sqrt(dq^2 + (dv/w)^2) against the closed form.
-double oscillator_error(const Oscillator& osc, double t, std::span<const double> x) {
-  return std::hypot(x[0] - std::cos(osc.w * t), (x[1] + osc.w * std::sin(osc.w * t)) / osc.w);
-}
+using testing::Oscillator;
+using testing::oscillator_error;
 
 auto ignore_output = [](double, std::span<const double>) {};
 
@@ -621,13 +610,7 @@ TEST_CASE("Bad settings throw std::invalid_argument naming the setting and the v
 
 TEST_CASE("Hard failures throw std::runtime_error with t and index and last good values", "[rk45]") {
   SECTION("a NaN from the right-hand side") {
-    struct NanAfterHalf {
-      std::size_t size() const { return 2; }
-      void rhs(double t, std::span<const double> x, std::span<double> dx) const {
-        dx[0] = x[1];
-        dx[1] = t > 0.5 ? std::numeric_limits<double>::quiet_NaN() : -x[0];
-      }
-    };
+    using testing::NanAfterHalf;
     std::vector<double> x{1.0, 0.0};
     REQUIRE_THROWS_AS(Rk45Integrator().integrate(NanAfterHalf{}, x, 0.0, 1.0, {}, ignore_output),
                       std::runtime_error);
