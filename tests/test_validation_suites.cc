@@ -62,10 +62,12 @@ TEST_CASE("analytic suite: closed forms and A.12 against the eigensolver and the
 
 TEST_CASE("solvers suite: cross-solver agreement and convergence orders and the step table", "[validation][solvers]") {
   const Count n = run_suite("solvers");
-  // 7 motions x 2 solvers x 10 criteria, plus Parabolic's lift-off and
-  // re-contact angles for both; 3 convergence checks; 14 step-table checks.
-  // + the analytic lift-off (RK45, CVODE) + the manufactured solution (9).
-  CHECK(n.total == 7 * 2 * 10 + 4 + 3 + 14 + 2 + 9);
+  // 7 motions x 3 solvers (RK45, CVODE, DOP853) x 10 criteria, plus
+  // Parabolic's lift-off and re-contact angles for each; DOP853's trace
+  // against RK45's and CVODE's (7 x 2); 3 convergence checks; 14 step-table
+  // checks; + the analytic lift-off (RK45, CVODE) + the manufactured
+  // solution (9 + DOP853's 3).
+  CHECK(n.total == 7 * 3 * 10 + 6 + 7 * 2 + 3 + 14 + 2 + 12);
   CHECK(n.passed == n.total);
 }
 

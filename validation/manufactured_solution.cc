@@ -13,6 +13,7 @@
 #include "reference/input_error.h"
 #include "reference/kinematics.h"
 #include "solvers/cvode_integrator.h"
+#include "solvers/dop853_integrator.h"
 #include "solvers/rk45_integrator.h"
 #include "solvers/rk4_integrator.h"
 #include "validation/studies.h"
@@ -174,8 +175,13 @@ std::vector<double> start(const ManufacturedSolution& ms) {
   return {x.begin(), x.end()};
 }
 
+// The number of fixed steps of about step_deg over the interval.
+std::size_t fixed_steps(double step_deg) {
+  return static_cast<std::size_t>(std::llround((kLastDeg - kFirstDeg) / step_deg));
+}
+
 ErrorMeter run_rk4(const ManufacturedSystem& sys, const ManufacturedSolution& ms, double step_deg) {
-  const std::size_t steps = static_cast<std::size_t>(std::llround((kLastDeg - kFirstDeg) / step_deg));
+  const std::size_t steps = fixed_steps(step_deg);
   const double dt = (ms.t_end() - ms.t_begin()) / static_cast<double>(steps);
   std::vector<double> x = start(ms);
   ErrorMeter meter{ms};
@@ -206,6 +212,27 @@ ErrorMeter run_rk45(const ManufacturedSystem& sys, const ManufacturedSolution& m
   return run_on_grid(ms, [&](std::vector<double>& x, const std::vector<double>& g, ErrorMeter& m) {
     Rk45Integrator(o).integrate(sys, x, ms.t_begin(), g.back(), g, m);
   });
+}
+
+ErrorMeter run_dop853(const ManufacturedSystem& sys, const ManufacturedSolution& ms, double rtol, double atol) {
+  Dop853Options o;
+  o.rtol = rtol, o.atol = atol;
+  return run_on_grid(ms, [&](std::vector<double>& x, const std::vector<double>& g, ErrorMeter& m) {
+    Dop853Integrator(o).integrate(sys, x, ms.t_begin(), g.back(), g, m);
+  });
+}
+
+// DOP853 in fixed steps of step_deg, the error at every step end (not on
+// the grid: the dense output is of order 7, the step of order 8).
+ErrorMeter run_dop853_fixed(const ManufacturedSystem& sys, const ManufacturedSolution& ms, double step_deg) {
+  Dop853Options o;
+  o.fixed_step = (ms.t_end() - ms.t_begin()) / static_cast<double>(fixed_steps(step_deg));
+  std::vector<double> x = start(ms);
+  ErrorMeter meter{ms};
+  Dop853Integrator(o).integrate(sys, x, ms.t_begin(), ms.t_end(), {}, [](double, std::span<const double>) {},
+                                NoEvents{}, [](double, std::span<double>, std::size_t, int) {},
+                                [&](const Dop853DenseOutput& step) { meter(step.t_end(), step.state_end()); });
+  return meter;
 }
 
 ErrorMeter run_cvode(const ManufacturedSystem& sys, const ManufacturedSolution& ms, double rtol, double atol,
@@ -288,19 +315,38 @@ nlohmann::json manufactured_study(const Case& base) {
                            {"error_N", rk4_default.max_error_N},
                            {"relative_error", rk4_default.max_error_N / rk4_default.max_force_N}}}};
 
-  // RK45 and CVODE: error against tolerance.
+  // DOP853: error against the exact solution at every step end, fixed
+  // steps. Below 0.08 deg the error meets the rounding floor (~5e-9 N, a
+  // compression of 5e-17 m on positions of 0.025 m); above 0.4 deg the
+  // stiffest mode (1.15e5 rad/s) leaves the stability region.
+  const std::vector<double> steps8{0.4, 0.2, 0.1, 0.08};
+  std::vector<double> e8;
+  for (double h : steps8) e8.push_back(run_dop853_fixed(sys, ms, h).max_error_N);
+  std::vector<double> orders8;
+  for (std::size_t i = 0; i + 1 < e8.size(); ++i) {
+    orders8.push_back(std::log(e8[i] / e8[i + 1]) / std::log(steps8[i] / steps8[i + 1]));
+  }
+
+  // RK45, DOP853 and CVODE: error against tolerance.
   const std::vector<double> rtols{1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
   constexpr double kAtolPerRtol = 1e-4;  // the scale of the lift (~1e-2 m) times a margin of 100
-  std::vector<double> e45, ecv;
+  std::vector<double> e45, ecv, e853;
   const CvodeMethod method = c.solver.cvode_method == "adams" ? CvodeMethod::adams : CvodeMethod::bdf;
   for (double r : rtols) {
     e45.push_back(run_rk45(sys, ms, r, kAtolPerRtol * r, c.solver.rk45_beta).max_error_N);
     ecv.push_back(run_cvode(sys, ms, r, kAtolPerRtol * r, method).max_error_N);
+    e853.push_back(run_dop853(sys, ms, r, kAtolPerRtol * r).max_error_N);
   }
   const ErrorMeter rk45_default = run_rk45(sys, ms, c.solver.rtol, c.solver.atol, c.solver.rk45_beta);
   const ErrorMeter cvode_default = run_cvode(sys, ms, c.solver.rtol, c.solver.atol, method);
   j["rk45"] = adaptive_json(rtols, kAtolPerRtol, e45, c.solver, rk45_default);
   j["cvode"] = adaptive_json(rtols, kAtolPerRtol, ecv, c.solver, cvode_default);
+  const ErrorMeter dop853_default = run_dop853(sys, ms, c.solver.rtol, c.solver.atol);
+  j["dop853"] = adaptive_json(rtols, kAtolPerRtol, e853, c.solver, dop853_default);
+  j["dop853"]["fixed"] = {{"steps_deg", steps8},
+                          {"error_N", e8},
+                          {"observed_order", orders8},
+                          {"finest_observed_order", orders8.back()}};
   return j;
 }
 

@@ -78,8 +78,10 @@ struct ManufacturedSystem {
 // over the manufactured interval by
 //   rk4   at 0.1, 0.05, 0.025, 0.0125 deg: max error of the contact force
 //         against the exact one at every step, observed orders;
-//   rk45, cvode  at rtol 1e-5..1e-9 (atol = 1e-4 rtol): max error on a
-//         0.1 deg grid, the log-log slope against rtol;
+//   dop853 in fixed steps of 0.4, 0.2, 0.1, 0.08 deg: max error at every
+//         step end, observed orders ("dop853.fixed");
+//   rk45, dop853, cvode  at rtol 1e-5..1e-9 (atol = 1e-4 rtol): max error
+//         on a 0.1 deg grid, the log-log slope against rtol;
 // and each at the case's own solver settings ("default"): the largest
 // contact-force error relative to the largest exact contact force. "exact"
 // shows what the trajectory exercises (contact force and K_h ranges, the

@@ -92,9 +92,22 @@ double log_log_slope(const std::vector<double>& x, const std::vector<double>& y)
 }
 
 nlohmann::json solvers_study(const Case& c) {
-  return {{"rk4", simulation_to_json(simulate_case(with(c, {"solver.method=rk4", "solver.step_deg=0.025", "solver.output_step_deg=0.1"})))},
-          {"rk45", simulation_to_json(simulate_case(with(c, {"solver.method=rk45", "solver.rtol=1e-8"})))},
-          {"cvode", simulation_to_json(simulate_case(with(c, {"solver.method=cvode", "solver.rtol=1e-8"})))}};
+  const SimulationResult rk4 =
+      simulate_case(with(c, {"solver.method=rk4", "solver.step_deg=0.025", "solver.output_step_deg=0.1"}));
+  const SimulationResult rk45 = simulate_case(with(c, {"solver.method=rk45", "solver.rtol=1e-8"}));
+  const SimulationResult cvode = simulate_case(with(c, {"solver.method=cvode", "solver.rtol=1e-8"}));
+  const SimulationResult dop853 = simulate_case(with(c, {"solver.method=dop853", "solver.rtol=1e-8"}));
+  // DOP853's contact-force trace against RK45's and CVODE's on the common
+  // 0.1 deg grid: the largest difference relative to the largest force.
+  const std::vector<double> f853 = contact_force(dop853);
+  double f_max = 0.0;
+  for (double f : f853) f_max = std::max(f_max, std::abs(f));
+  return {{"rk4", simulation_to_json(rk4)},
+          {"rk45", simulation_to_json(rk45)},
+          {"cvode", simulation_to_json(cvode)},
+          {"dop853", simulation_to_json(dop853)},
+          {"trace", {{"dop853_vs_rk45_relative", max_difference(f853, contact_force(rk45)) / f_max},
+                     {"dop853_vs_cvode_relative", max_difference(f853, contact_force(cvode)) / f_max}}}};
 }
 
 nlohmann::json convergence_study(const Case& c) {

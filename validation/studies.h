@@ -3,8 +3,12 @@
 // quantities like any other result (data/validation/*.toml) and
 // `coscad study NAME` prints them.
 //
-//   solvers      the case by RK4 at 0.025 deg, RK45 and CVODE at rtol 1e-8:
-//                {"rk4": simulate JSON, "rk45": ..., "cvode": ...}
+//   solvers      the case by RK4 at 0.025 deg, RK45, CVODE and DOP853 at
+//                rtol 1e-8: {"rk4": simulate JSON, "rk45": ..., "cvode": ...,
+//                "dop853": ..., "trace": {"dop853_vs_rk45_relative",
+//                "dop853_vs_cvode_relative"}}, the largest contact-force
+//                difference over the reported cycle relative to the largest
+//                force
 //   convergence  RK4 step halving 0.2, 0.1, 0.05, 0.025 deg on the case
 //                (follower acceleration over the reported cycle on a common
 //                0.2 deg grid; max-norm differences of successive steps) and
