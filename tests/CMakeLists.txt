@@ -76,6 +76,9 @@ set_tests_properties(cli_peer_submission_all PROPERTIES LABELS "long")
 # The references' stated uncertainty, derived again for one case.
 add_test(NAME cli_benchmark_uncertainty COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/make-benchmark-reference
   --coscad $<TARGET_FILE:coscad> --check basic_cycloidal)
+add_test(NAME cli_dop853 COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_dop853_work
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_dop853.cmake)
 add_test(NAME cli_determinism COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_determinism
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_determinism.cmake)

@@ -21,6 +21,7 @@ endfunction()
 run_twice(rk4)
 run_twice(rk45 --set solver.method=rk45)
 run_twice(cvode --set solver.method=cvode)
+run_twice(dop853 --set solver.method=dop853)
 run_twice(lift_error --set lift_error.mode=simulated --set lift_error.seed=7)
 run_twice(twelve --set lift_error.mode=simulated --set lift_error.generator=twelve_uniform)
 
