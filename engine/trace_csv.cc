@@ -1,6 +1,7 @@
 #include "engine/trace_csv.h"
 
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 #include <sstream>
 
@@ -37,20 +38,26 @@ TraceColumns trace_columns(const SimulationResult& r) {
   // a name that says which angle it is.
   t.names.push_back("drive_angle_deg");
   const std::size_t rows = r.cycle.size();
-  t.values.assign(t.names.size(), {});
-  for (std::size_t c = 0; c < t.names.size(); ++c) {
-    if (c != TraceColumns::segment_column) t.values[c].reserve(rows);
-  }
-  t.segment.reserve(rows);
+  t.rows = rows;
+  t.values = std::make_unique_for_overwrite<double[]>(t.names.size() * rows);
+  t.segment_codes.resize(rows);
+  double* v = t.values.get();
+  // Segment kinds are coded in the order they first occur; rows come
+  // segment by segment, so the kind is looked up when the segment changes.
+  std::vector<SegmentKind> kinds;
+  std::size_t last_segment = SIZE_MAX;
+  std::uint8_t code = 0;
+  const auto& segments = r.resolved.model.program.segments;
   const double deg = 180.0 / std::numbers::pi;
   // cam_angle_deg is the drive angle w t of the output grid (0, 0.1, ...);
   // the cam's own angle theta_c, which lags it by the shaft twist, follows.
   const double omega = r.derived.omega_rad_per_s;
   for (std::size_t k = 0; k < rows; ++k) {
     const SystemSample& s = r.cycle[k];
-    const double drive_deg = std::round(std::fmod(omega * s.time_s * deg, 360.0) * 1e9) / 1e9;
+    double drive_deg = std::round(std::fmod(omega * s.time_s * deg, 360.0) * 1e9) / 1e9;
+    if (drive_deg == 360.0) drive_deg = 0.0;
     const double row[] = {s.time_s,
-                          drive_deg == 360.0 ? 0.0 : drive_deg,
+                          drive_deg,
                           wrap_angle(s.cam_angle_rad) * deg,
                           0.0,  // segment: text
                           s.theoretical_accel_m_per_s2,
@@ -65,11 +72,22 @@ TraceColumns trace_columns(const SimulationResult& r) {
                           s.lift_m - s.ideal_lift_m};
     constexpr std::size_t fixed = sizeof row / sizeof row[0];
     for (std::size_t c = 0; c < fixed; ++c) {
-      if (c != TraceColumns::segment_column) t.values[c].push_back(row[c]);
+      if (c != TraceColumns::segment_column) v[c * rows + k] = row[c];
     }
-    t.segment.push_back(segment_kind_name(r.resolved.model.program.segments[s.segment].kind));
-    for (std::size_t i = 0; i < n; ++i) t.values[fixed + i].push_back(r.states[k * n + i]);
-    t.values.back().push_back(row[1]);
+    if (s.segment != last_segment) {
+      last_segment = s.segment;
+      const SegmentKind kind = segments[s.segment].kind;
+      code = 0;
+      while (code < kinds.size() && kinds[code] != kind) ++code;
+      if (code == kinds.size()) {
+        kinds.push_back(kind);
+        t.segment_kinds.emplace_back(segment_kind_name(kind));
+      }
+    }
+    t.segment_codes[k] = code;
+    const double* state = r.states.data() + k * n;
+    for (std::size_t i = 0; i < n; ++i) v[(fixed + i) * rows + k] = state[i];
+    v[(t.names.size() - 1) * rows + k] = drive_deg;
   }
   return t;
 }
@@ -79,11 +97,11 @@ std::string trace_csv(const SimulationResult& r) {
   std::ostringstream out;
   for (std::size_t c = 0; c < t.names.size(); ++c) out << (c ? "," : "") << t.names[c];
   out << '\n';
-  for (std::size_t k = 0; k < t.segment.size(); ++k) {
+  for (std::size_t k = 0; k < t.rows; ++k) {
     for (std::size_t c = 0; c < t.names.size(); ++c) {
       if (c) out << ',';
-      if (c == TraceColumns::segment_column) out << t.segment[k];
-      else out << format_number(t.values[c][k]);
+      if (c == TraceColumns::segment_column) out << t.segment_kinds[t.segment_codes[k]];
+      else out << format_number(t.column(c)[k]);
     }
     out << '\n';
   }

@@ -3,6 +3,8 @@
 // contact force, pressure angle, cam torque, cam speed, and every state.
 #pragma once
 
+#include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -11,13 +13,19 @@
 namespace coscad {
 
 // The CSV's columns as values (the Python module's trace): names in the
-// CSV's order; `values[i]` holds column i, except the text column "segment"
-// (index segment_column), whose kind names are in `segment`.
+// CSV's order and one block holding every numeric column, column after
+// column (column c at values[c * rows]), so a caller can hand each column
+// on without copying. The text column "segment" (index segment_column; its
+// slot in the block is left unwritten) is a code per row into
+// segment_kinds, the kind names in the order they first occur.
 struct TraceColumns {
   static constexpr std::size_t segment_column = 3;
   std::vector<std::string> names;
-  std::vector<std::vector<double>> values;
-  std::vector<std::string> segment;
+  std::size_t rows = 0;
+  std::unique_ptr<double[]> values;  // names.size() x rows, column-major
+  std::vector<std::string> segment_kinds;
+  std::vector<std::uint8_t> segment_codes;  // rows
+  const double* column(std::size_t c) const { return values.get() + c * rows; }
 };
 TraceColumns trace_columns(const SimulationResult& r);
 

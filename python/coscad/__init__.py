@@ -19,8 +19,6 @@ next run instead of returning it to the kernel; engine/process_memory.h).
 
 import os as _os
 
-import numpy as _numpy
-
 from . import _coscad
 from ._coscad import InputError, SolverError
 
@@ -75,8 +73,6 @@ class Simulation:
     """
 
     def __init__(self, document, trace):
-        kinds, codes = trace["segment"]
-        trace["segment"] = _numpy.array(kinds)[codes] if kinds else _numpy.array([], dtype=str)
         self.json = document
         self.trace = trace
         self.criteria = document["criteria"]
