@@ -56,16 +56,62 @@ def test_simulate_equals_cli_to_the_bit():
     assert r.criteria == want["criteria"]
     assert r.criteria["contact_force_N"]["rise_max"] == want["criteria"]["contact_force_N"]["rise_max"]
     assert r.solver["method"] == "rk4" and r.case == want["case"] and r.events == want["events"]
+    assert_trace_is_the_csv(r, csv_path)
+    force = r.trace["contact_force_N"]
+    assert isinstance(force, np.ndarray) and force.dtype == np.float64 and force.shape == (3600,)
+
+
+def assert_trace_is_the_csv(r, csv_path):
+    """Every column of r.trace equals the CLI's --csv column (names, order, values)."""
     rows = list(csv.reader(io.StringIO(csv_path.read_text())))
     header, body = rows[0], rows[1:]
     assert list(r.trace) == header
-    force = r.trace["contact_force_N"]
-    assert isinstance(force, np.ndarray) and force.dtype == np.float64 and force.shape == (3600,)
     for i, name in enumerate(header):
+        column = r.trace[name]
+        assert column.shape == (len(body),), name
         if name == "segment":
-            assert list(r.trace[name]) == [row[i] for row in body]
+            assert column.dtype.kind == "U" and list(column) == [row[i] for row in body]
         else:
-            assert np.array_equal(r.trace[name], np.array([float(row[i]) for row in body])), name
+            assert column.dtype == np.float64 and np.array_equal(column, np.array([float(row[i]) for row in body])), name
+
+
+def test_trace_of_other_programs_and_the_kinematic_analysis():
+    # A program with a lift table, a rise and a return without dwells (the
+    # reported cycle starts in the return, as the shaft's twist puts the cam
+    # just short of 360 deg: kinds met in another order than the basic
+    # data's), and a run without states (kinematic).
+    mixed = SOURCE / "data" / "cases" / "mixed_program.toml"
+    no_dwell = WORK / "no_dwell.toml"
+    no_dwell.write_text("".join(f'[[program.segment]]\nkind = "{kind}"\nend_deg = {end}\n' for kind, end in
+                                    [("rise", 150.0), ("return", 360.0)]))
+    cases = [(str(mixed), {}, [str(mixed)]),
+             (str(no_dwell), {}, [str(no_dwell)]),
+             (None, {"analysis": "kinematic"}, ["--set", "analysis=kinematic"])]
+    for i, (case, sets, args) in enumerate(cases):
+        csv_path = WORK / f"trace_{i}.csv"
+        r = coscad.simulate(case, sets)
+        want = cli_json("simulate", *args, "--no-timing", "--csv", str(csv_path))
+        assert without_timing(r.json) == want
+        assert_trace_is_the_csv(r, csv_path)
+        if case == str(no_dwell):
+            assert r.trace["segment"][0] == "return" and "rise" in r.trace["segment"]
+    # The numeric columns are views on one block the result owns, each over
+    # its own part: writing to one leaves the others as they were.
+    first, second = r.trace["time_s"], r.trace["cam_angle_deg"]
+    assert first.base is not None and first.base is second.base
+    before = second.copy()
+    first[:] = -1.0
+    assert np.array_equal(second, before)
+
+
+def test_simulate_profile_names_the_pieces_of_the_call():
+    r = coscad.simulate()
+    p = coscad._coscad.last_simulate_profile()
+    assert p["run_ms"] == pytest.approx(r.solver["wall_time_s"] * 1e3, rel=1e-12)
+    assert 0 < p["run_ms"] <= p["simulate_ms"] < p["total_ms"]
+    parts = ["case_ms", "stability_ms", "simulate_ms", "json_ms", "trace_ms", "arrays_ms", "document_ms"]
+    assert all(p[k] >= 0 for k in parts)
+    assert sum(p[k] for k in parts) == pytest.approx(p["total_ms"], rel=1e-12)
 
 
 def test_case_as_file_and_as_dict():
