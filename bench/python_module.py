@@ -24,9 +24,11 @@
      functions run on the same case; the Python side is still the whole
      call. What remains is what Python adds: the trace columns, the
      conversion to Python objects, the call itself.
-   Per round the ratio of the two sides' medians; the figure is the median
-   over rounds. A paired check: each call against its own timed region
-   (the same call's solver.wall_time_s), which no load change can split.
+   Both from the medians over all rounds. And within each call: Python's
+   own part against the CLI's work in that same call, which no change of
+   load between runs can split (on a busy machine the two sides' medians
+   drift by several percent from one run of this script to the next; on a
+   quiet one all three agree).
 2. GIL release: K basic RK45 runs on one thread, then K/2 on each of two
    threads, then K/2 in each of two processes (forked, started before the
    clock, released together): the thread speed-up, the cores the threads
@@ -67,7 +69,7 @@ python_keys = ["trace_ms", "arrays_ms", "document_ms", "wrapper_ms"]  # what onl
 def cli_round():
     doc = json.loads(subprocess.run([cli, "simulate", "--repeat", str(n), "--json", "-"], check=True,
                                     capture_output=True, text=True).stdout)
-    return median(doc["solver"]["wall_time_repeats_s"]) * 1e3
+    return [t * 1e3 for t in doc["solver"]["wall_time_repeats_s"]]
 
 
 def python_round():
@@ -80,56 +82,52 @@ def python_round():
         p["call_ms"] = call_ms
         p["untimed_ms"] = p["simulate_ms"] - p["run_ms"]  # simulate_case outside its timed region
         p["wrapper_ms"] = call_ms - p["total_ms"]  # Python side: arguments, result object, the call
+        p["shared_ms"] = sum(p[key] for key in shared_keys)
+        p["python_ms"] = sum(p[key] for key in python_keys)
         calls.append(p)
     return calls
 
 
 coscad.simulate()  # first touch of memory, as the CLI's first repeat
-cli_ms, calls, strict, fair = [], [], [], []
+cli_ms, calls = [], []
 for k in range(rounds):
     if k % 2 == 0:
-        c, py = cli_round(), python_round()
+        cli_ms += cli_round()
+        calls += python_round()
     else:
-        py, c = python_round(), cli_round()
-    cli_ms.append(c)
-    calls += py
-    call = median(p["call_ms"] for p in py)
-    shared = sum(median(p[key] for p in py) for key in shared_keys)
-    strict.append(call / c - 1)
-    fair.append(call / (c + shared) - 1)
+        calls += python_round()
+        cli_ms += cli_round()
 
 
 def m(key):
     return median(p[key] for p in calls)
 
 
-shared = sum(m(key) for key in shared_keys)
+c, call, shared = median(cli_ms), m("call_ms"), m("shared_ms")
+strict, fair = call / c - 1, call / (c + shared) - 1
+within = median(p["python_ms"] / (p["run_ms"] + p["shared_ms"]) for p in calls)
 print(f"\n1. basic case (RK4, 3 cycles), {rounds} alternating rounds of {n} runs (medians, ms)")
-print(f"   CLI in-process simulate (simulate_case's timed region)   {median(cli_ms):8.3f}")
-print(f"   coscad.simulate(), the whole call                         {m('call_ms'):8.3f}")
-print(f"     of it, the same timed region (its own solver.wall_time_s) {m('run_ms'):6.3f}")
+print(f"   CLI in-process simulate (simulate_case's timed region)     {c:8.3f}")
+print(f"   coscad.simulate(), the whole call                          {call:8.3f}")
+print(f"     of it, the same timed region (its solver.wall_time_s)    {m('run_ms'):8.3f}")
 rows = [("case resolution (Python inputs read, case built)", "case_ms", "CLI too"),
         ("RK4 stability check", "stability_ms", "CLI too"),
-        ("simulate_case outside its timed region (tables, validation)", "untimed_ms", "CLI too"),
+        ("simulate_case outside its timed region (tables, checks)", "untimed_ms", "CLI too"),
         ("simulate_case's timed region", "run_ms", "CLI timed"),
         ("JSON document (simulation_to_json)", "json_ms", "CLI too"),
         ("trace columns (one block, column-major)", "trace_ms", "Python"),
         ("trace to NumPy (views on the block) and str column", "arrays_ms", "Python"),
         ("JSON document to dicts, warning", "document_ms", "Python"),
-        ("Python side: arguments, call, result object", "wrapper_ms", "Python")]
+        ("Python side: arguments, call, result object", "wrapper_ms", "Python"),
+        ("the CLI's work outside its timed region, in all", "shared_ms", "CLI too"),
+        ("only the Python call's work, in all", "python_ms", "Python")]
 print("   breakdown of the call:")
 for label, key, who in rows:
-    print(f"     {label:62s} {m(key):7.3f}  ({who})")
-print(f"   the CLI's work outside its timed region: {shared:.3f} ms; only Python's: "
-      f"{sum(m(key) for key in python_keys):.3f} ms")
-# Within each call: what only Python does against the CLI's work for one
-# simulate (its timed region and the rest), both from the same call.
-paired = median(sum(p[key] for key in python_keys) / (p["run_ms"] + sum(p[key] for key in shared_keys))
-                for p in calls)
-print(f"   the module's timed region / the CLI's: {m('run_ms') / median(cli_ms):.3f} (the same engine code)")
-print(f"   overhead, strict (whole call / CLI timed region):                     {100 * median(strict):+.1f} %")
-print(f"   overhead, like for like (whole call / CLI timed region + {shared:.2f} ms):   {100 * median(fair):+.1f} %")
-print(f"   overhead, like for like within each call (Python's part / the CLI's): {100 * paired:+.1f} %")
+    print(f"     {label:56s} {m(key):8.3f}  ({who})")
+print(f"   the module's timed region / the CLI's: {m('run_ms') / c:.3f} (the same engine code)")
+print(f"   overhead, strict (whole call / CLI timed region):                        {100 * strict:+.1f} %")
+print(f"   overhead, like for like (whole call / CLI timed region + {shared:.3f} ms):    {100 * fair:+.1f} %")
+print(f"   overhead, like for like within each call (Python's part / the CLI's):    {100 * within:+.1f} %")
 
 # 2. GIL -------------------------------------------------------------------
 sets = {"solver.method": "rk45"}
@@ -242,4 +240,4 @@ shutil.rmtree(small)
 
 print(f"\nload average {os.getloadavg()[0]:.2f} at the end")
 print(f"two_thread_speedup: {speedup:.2f}")
-print(f"python_overhead_percent: {100 * median(fair):.1f}")
+print(f"python_overhead_percent: {100 * fair:.1f}")
