@@ -28,7 +28,7 @@
    own part against the CLI's work in that same call, which no change of
    load between runs can split (on a busy machine the two sides' medians
    drift by several percent from one run of this script to the next; on a
-   quiet one all three agree).
+   quiet one the three should agree).
 2. GIL release: K basic RK45 runs on one thread, then K/2 on each of two
    threads, then K/2 in each of two processes (forked, started before the
    clock, released together): the thread speed-up, the cores the threads
