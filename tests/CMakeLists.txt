@@ -64,6 +64,12 @@ add_test(NAME cli_compare COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
   -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare.cmake)
+# The compiled-peer benchmark (bench/peer_compiled.cc) runs and prints its
+# result line; a smoke run of a few seconds, nothing timed is asserted.
+if(COSCAD_BUILD_BENCHMARKS)
+  add_test(NAME bench_peer_compiled_smoke COMMAND ${CMAKE_COMMAND}
+    -DPEER=$<TARGET_FILE:peer_compiled> -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_peer_compiled.cmake)
+endif()
 add_test(NAME cli_peer_submission COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_peer -DSOURCE=${PROJECT_SOURCE_DIR}
   -DCASES=basic_cycloidal -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_peer_submission.cmake)
