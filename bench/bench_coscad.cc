@@ -7,17 +7,31 @@
 //   cycle/<solver>       one cam cycle (third of three reported) per solver,
 //                        per simulated cycle
 //   seven_motion_table   Tables 6.2-6.3: seven three-cycle RK4 runs
+//   cvode_law/<motion>   CVODE (BDF, rtol 1e-8, atol 1e-12, the defaults) on
+//                        the basic case with each of the seven laws, three
+//                        cycles, the engine's grid and events; counters give
+//                        its steps, right-hand sides (with the Jacobian's) and
+//                        Jacobian evaluations. cvode_law/offset_follower is
+//                        cycloidal with cam.offset_m = 0.005 (friction on
+//                        every dwell). The claim "parabolic and simple
+//                        harmonic within 3 times cycloidal" is read here.
+//                        The *_cvode_dq runs use CVODE's own difference
+//                        quotient instead of the mode-frozen Jacobian.
 //   montecarlo/<n>       n lift-error realisations of the basic case, every core
 // The RK4 overhead over bare right-hand sides is cycle/rk4 (per cycle) over
 // rk4_bare_rhs.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <numbers>
+#include <string>
 #include <vector>
 
 #include "engine/case_keys.h"
 #include "engine/montecarlo.h"
 #include "engine/process_memory.h"
 #include "engine/run.h"
+#include "solvers/cvode_integrator.h"
 #include "reference/cam_follower_system.h"
 #include "reference/motion/motion_law.h"
 
@@ -83,6 +97,58 @@ void seven_motion_table(benchmark::State& state) {
   }
 }
 BENCHMARK(seven_motion_table)->Unit(benchmark::kMillisecond);
+
+// The engine's CVODE run (engine/run.cc: simulate_case) without the
+// recorder: the same system, initial state, grid (the third cycle at
+// solver.output_step_deg), events and options.
+coscad::CvodeStats cvode_run(const coscad::Case& c, bool frozen_mode_jacobian) {
+  const coscad::CamFollowerSystem sys(c.model);
+  const double dt_out = c.solver.output_step_deg * std::numbers::pi / 180.0 / sys.derived().omega_rad_per_s;
+  const std::size_t per_cycle = static_cast<std::size_t>(std::lround(360.0 / c.solver.output_step_deg));
+  const std::size_t total = per_cycle * static_cast<std::size_t>(c.cycles), first = total - per_cycle;
+  std::vector<double> grid(per_cycle);
+  for (std::size_t k = 0; k < per_cycle; ++k) grid[k] = static_cast<double>(first + k) * dt_out;
+  coscad::CvodeOptions o;
+  o.rtol = c.solver.rtol;
+  o.atol = c.solver.atol;
+  o.frozen_mode_jacobian = frozen_mode_jacobian;
+  std::vector<double> x = sys.initial_state();
+  double sink = 0.0;
+  const coscad::CvodeStats s = coscad::CvodeIntegrator(o).integrate(
+      sys, x, 0.0, static_cast<double>(total) * dt_out, grid,
+      [&](double, std::span<const double> u) { sink += u[3]; }, sys,
+      [](double, std::span<double>, std::size_t, int) {});
+  benchmark::DoNotOptimize(sink);
+  return s;
+}
+
+void cvode_law(benchmark::State& state, std::vector<std::string> assignments, bool frozen_mode_jacobian = true) {
+  coscad::Case c;
+  coscad::apply_assignment(c, "solver.method=cvode");
+  for (const std::string& a : assignments) coscad::apply_assignment(c, a);
+  coscad::CvodeStats s;
+  for (auto _ : state) s = cvode_run(c, frozen_mode_jacobian);
+  state.counters["steps"] = static_cast<double>(s.steps);
+  state.counters["rhs"] = static_cast<double>(s.rhs_evaluations);
+  state.counters["jacobians"] = static_cast<double>(s.jacobian_evaluations);
+  state.counters["events"] = static_cast<double>(s.events_located);
+}
+BENCHMARK_CAPTURE(cvode_law, cycloidal, {"program.motion=cycloidal"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, parabolic, {"program.motion=parabolic"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, simple_harmonic, {"program.motion=simple_harmonic"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, modified_trapezoidal, {"program.motion=modified_trapezoidal"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, polynomial_345, {"program.motion=polynomial_345"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, polynomial_4567, {"program.motion=polynomial_4567"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, modified_sine, {"program.motion=modified_sine"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, offset_follower, {"cam.offset_m=0.005"})->Unit(benchmark::kMillisecond);
+// CVODE's own difference-quotient Jacobian instead of the mode-frozen one.
+BENCHMARK_CAPTURE(cvode_law, cycloidal_cvode_dq, {"program.motion=cycloidal"}, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, parabolic_cvode_dq, {"program.motion=parabolic"}, false)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(cvode_law, offset_follower_cvode_dq, {"cam.offset_m=0.005"}, false)
+    ->Unit(benchmark::kMillisecond);
 
 void montecarlo(benchmark::State& state) {
   coscad::Case c;

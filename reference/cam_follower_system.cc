@@ -165,16 +165,16 @@ void CamFollowerSystem::values(double, std::span<const double> x, std::span<doub
 void CamFollowerSystem::event_values(const ContactState& c, std::span<const double> x,
                                      std::span<double> g) const {
   g[kContactEvent] = c.unclamped_force_N;
-  // The friction force is C_cb F_v |tan phi| sgn(y3'): weighting y3' by
-  // |tan phi| keeps the sign changes that reverse a friction force and none
-  // where there is none (phi = 0 on a perfect dwell, where y3' only rings
-  // about zero). Velocities below 1 nm/s read as rest (g1 = 0): from the
-  // exact rest of the initial state the follower's velocity only hovers
-  // about zero at rounding level (1e-27 m/s) until the cam moves it, and
-  // those are not reversals of any force worth a restart.
-  constexpr double kRestVelocity_m_per_s = 1e-9;
+  // The friction switches from Coulomb to the holding force where the
+  // follower enters the stick band |y3'| <= v_stick: g1 changes sign at both
+  // edges and at y3' = 0, weighted by |tan phi| so that there is no event
+  // where there is no friction (phi = 0 on a perfect dwell, where y3' only
+  // rings about zero). Inside the band the right-hand side is continuous
+  // and a held follower's velocity decays to zero without a sign change
+  // (the relaxation of accelerate()), so a follower at rest, or hovering at
+  // rounding level, gives no events.
   const double v3 = x[dof_ + 3];
-  g[kFrictionEvent] = std::abs(v3) < kRestVelocity_m_per_s ? 0.0 : v3 * std::abs(c.tan_phi);
+  g[kFrictionEvent] = v3 * (std::abs(v3) - kStickVelocity_m_per_s) * std::abs(c.tan_phi);
   if (!breaks_.empty()) {
     // m counts breaks continuously over unwrapped cam angle: cycle * n + i +
     // fraction of the way from break i to break i + 1.
@@ -216,8 +216,27 @@ void CamFollowerSystem::values_with(double, std::span<const double> x, const Pos
   event_values(contact, x, g);
 }
 
+CamFollowerSystem::Mode CamFollowerSystem::mode_at(double t, std::span<const double> x) const {
+  const ContactState contact = contact_at(x.data());
+  double a[7];
+  Forces unused;
+  Mode m{};
+  accelerate(t, x.data(), x.data() + dof_, contact, a, unused, nullptr, &m);
+  return m;
+}
+
+void CamFollowerSystem::rhs_in_mode(double t, std::span<const double> x, const Mode& mode,
+                                    std::span<double> dx) const {
+  const std::size_t n = dof_;
+  const ContactState contact = contact_at(x.data());
+  for (std::size_t i = 0; i < n; ++i) dx[i] = x[n + i];
+  Forces unused;
+  accelerate(t, x.data(), x.data() + n, contact, dx.data() + n, unused, &mode, nullptr);
+}
+
 void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
-                                   const ContactState& contact, double* acc, Forces& out) const {
+                                   const ContactState& contact, double* acc, Forces& out,
+                                   const Mode* frozen, Mode* found) const {
   const DerivedProperties& d = derived_;
   const CamshaftParameters& cs = params_.camshaft;
   const FollowerParameters& fp = params_.follower;
@@ -230,12 +249,8 @@ void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
   const LiftValues& lift = contact.lift;
   const double tan_phi = contact.tan_phi;
   const double fp_static = d.preload_N;
-  const double fv = std::max(0.0, contact.unclamped_force_N);
-
-  // Coulomb friction at the guide, opposing the follower velocity (4.15-4.17);
-  // F_c |sin phi| = F_v |tan phi|.
-  const double friction_magnitude = d.friction_factor * fv * std::abs(tan_phi);
-  const double friction = v3 > 0.0 ? friction_magnitude : (v3 < 0.0 ? -friction_magnitude : 0.0);
+  const double g0 = contact.unclamped_force_N;
+  const double fv = frozen ? (frozen->contact ? g0 : 0.0) : std::max(0.0, g0);
 
   const double torque = fv * lift.ds;
   const double w = d.omega_rad_per_s;
@@ -268,8 +283,30 @@ void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
   } else {
     spring_on_follower = params_.spring.stiffness_N_per_m * y3 + d.chain.total_damping_N_s_per_m * v3;
   }
-  const double y3_acc =
-      (follower_link - spring_on_follower - work_load_N(theta) - friction) * inverse_.follower;
+  // Friction at the guide (4.15-4.17, section 7.2): the Coulomb bound
+  // F_max = mu_g F_c |sin phi| = mu_g F_v |tan phi|, opposing the follower's
+  // velocity outside the stick band. Inside it (R36) the force that holds
+  // the follower, `free` plus M_f y3' / tau (which brings a velocity left in
+  // the band to zero over tau), as far as F_max allows; beyond F_max the
+  // follower breaks away at F_max, the way `free` pushes it.
+  const double free = follower_link - spring_on_follower - work_load_N(theta);
+  const double friction_max = d.friction_factor * fv * std::abs(tan_phi);
+  int mode;
+  double hold = 0.0;
+  if (frozen) {
+    mode = frozen->friction;
+    if (mode == 0) hold = free + d.follower_mass_kg * v3 * (1.0 / kStickRelaxation_s);
+  } else if (v3 > kStickVelocity_m_per_s) {
+    mode = 1;
+  } else if (v3 < -kStickVelocity_m_per_s) {
+    mode = -1;
+  } else {
+    hold = free + d.follower_mass_kg * v3 * (1.0 / kStickRelaxation_s);
+    mode = hold > friction_max ? 1 : (hold < -friction_max ? -1 : 0);
+  }
+  const double friction = mode == 0 ? hold : (mode > 0 ? friction_max : -friction_max);
+  if (found) *found = Mode{g0 > 0.0, mode};
+  const double y3_acc = (free - friction) * inverse_.follower;
 
   acc[0] = theta_acc;
   acc[1] = y1_acc;

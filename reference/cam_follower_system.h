@@ -26,6 +26,8 @@
 //   F_v  = max(0, K_h(theta) cos^2(phi) (s + y1 - y2) + F_p)   (4.4, jump)
 //   F_c  = F_v / cos(phi)                                        (4.5)
 //   F_cb = C_cb F_c |sin phi| (2A + B)/B, opposing y3'           (4.15-4.17)
+//          for |y3'| > v_stick; within the stick band |y3'| <= v_stick the
+//          force that holds the follower, up to that bound (Karnopp, R36)
 //   T_c  = F_v ds/dtheta                                         (power balance)
 // s, ds, d2s of the machined lift at theta_c, phi its pressure angle,
 // K_h from its profile curvature (4.8-4.11). F_v and F_c: docs/model.md
@@ -107,9 +109,12 @@ class CamFollowerSystem {
   //   g0 = K_h cos^2(phi) (s + y1 - y2) + F_p, the unclamped vertical contact
   //        force: falling through zero is lift-off, rising is re-contact
   //        (F_v = max(0, g0) switches there);
-  //   g1 = y3' |tan phi|: the follower velocity where there is friction to
-  //        reverse (Coulomb friction changes sign there; on a perfect dwell
-  //        phi = 0 and g1 = 0, no event); 0 for |y3'| < 1 nm/s (rest).
+  //   g1 = y3' (|y3'| - v_stick) |tan phi|: zero at y3' = 0 and at the
+  //        edges of the stick band, where there is friction (on a perfect
+  //        dwell phi = 0 and g1 = 0, no event). The friction switches where
+  //        the follower enters the band; a reversal at speed crosses all three
+  //        zeros within one step, an odd number of sign changes, so it is
+  //        located as one event.
   //   g2 = sin(pi m(theta_c)), m rising by one between consecutive
   //        acceleration steps of the lift (parabolic and simple harmonic
   //        dwell transitions, parabolic mid-segment): a zero at each, so the
@@ -152,6 +157,26 @@ class CamFollowerSystem {
   void values_with(double t, std::span<const double> x, const PositionTerms& contact,
                    std::span<double> g) const;
 
+  // The guide friction's stick band (docs/model.md section 7.2, R36): for
+  // |y3'| <= kStickVelocity the friction is the force that holds the
+  // follower, bounded by the Coulomb force, plus the force that brings the
+  // velocity left in the band to zero over kStickRelaxation.
+  static constexpr double kStickVelocity_m_per_s = 1e-9;
+  static constexpr double kStickRelaxation_s = 1e-3;
+
+  // Where the right-hand side switches branch: the contact closed or open,
+  // and the guide friction at +F_max, -F_max (sliding, or breaking away in
+  // the band) or holding (0). rhs_in_mode evaluates the equations with the
+  // branches of `mode` whatever the state, so a difference quotient about a
+  // state of that mode never crosses a switch (the Jacobian CVODE uses).
+  // rhs_in_mode(t, x, mode_at(t, x), dxdt) is rhs(t, x, dxdt) to the bit.
+  struct Mode {
+    bool contact;
+    int friction;  // +1: F_cb = +F_max, -1: -F_max, 0: the holding force
+  };
+  Mode mode_at(double t, std::span<const double> x) const;
+  void rhs_in_mode(double t, std::span<const double> x, const Mode& mode, std::span<double> dxdt) const;
+
   // F_w at cam angle theta [N], positive opposing the lift (docs/model.md section 7.3).
   double work_load_N(double theta_rad) const {
     return constant_load_ ? params_.follower.work_load_N : variable_work_load_N(theta_rad);
@@ -176,8 +201,10 @@ class CamFollowerSystem {
                 ContactState& contact, Forces& forces) const;
   // The accelerations at (t, q, v) with the contact at q, into a[0..n), and
   // the forces into `forces`.
+  // With `frozen`, the branches of that mode instead of the state's; the
+  // mode found into `found` if not null.
   void accelerate(double t, const double* q, const double* v, const ContactState& contact,
-                  double* a, Forces& forces) const;
+                  double* a, Forces& forces, const Mode* frozen = nullptr, Mode* found = nullptr) const;
   // The contact at positions q (cam angle theta = q[0], shaft y1 = q[1],
   // roller y2 = q[2]).
   ContactState contact_at(const double* q) const;

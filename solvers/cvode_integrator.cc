@@ -1,5 +1,6 @@
 #include "solvers/cvode_integrator.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <limits>
@@ -56,6 +57,8 @@ struct UserData {
   std::size_t warnings = 0;
   std::vector<double> hold_until;  // per event: g_k reads hold_sign before this time
   std::vector<double> hold_sign;
+  std::size_t jacobian_rhs = 0;  // rhs_frozen calls of the mode-frozen Jacobian
+  void* cvode = nullptr;         // the CVODE memory (step size and error weights for the Jacobian)
 };
 
 // CVODE's messages go to the exception, not to stderr: an error's text is
@@ -80,6 +83,32 @@ int rhs_callback(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   return 0;
 }
 
+// The mode-frozen difference-quotient Jacobian (cvode_integrator.h).
+int jacobian_callback(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user, N_Vector ewt,
+                      N_Vector, N_Vector) {
+  auto* d = static_cast<UserData*>(user);
+  const CvodeProblem& p = *d->problem;
+  const std::size_t n = p.size;
+  if (CVodeGetErrWeights(d->cvode, ewt) < 0) return -1;
+  sunrealtype h = 0.0;
+  if (CVodeGetCurrentStep(d->cvode, &h) < 0) return -1;
+  const std::span<const double> ys(N_VGetArrayPointer(y), n);
+  p.freeze(t, ys);
+  const RhsFunction frozen = [&p](double tt, std::span<const double> yy, std::span<double> dy) {
+    p.rhs_frozen(tt, yy, dy);
+    for (double v : dy) {
+      if (!std::isfinite(v)) return 1;  // recoverable, as in rhs_callback
+    }
+    return 0;
+  };
+  int failure = 0;
+  d->jacobian_rhs += difference_quotient_jacobian(
+      frozen, t, ys, std::span<const double>(N_VGetArrayPointer(fy), n),
+      std::span<const double>(N_VGetArrayPointer(ewt), n), h,
+      std::span<double>(SUNDenseMatrix_Data(jac), n * n), &failure);
+  return failure;
+}
+
 int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
   const auto* d = static_cast<UserData*>(user);
   d->problem->events(t, std::span<const double>(N_VGetArrayPointer(y), d->problem->size),
@@ -91,6 +120,38 @@ int root_callback(sunrealtype t, N_Vector y, sunrealtype* g, void* user) {
 }
 
 }  // namespace
+
+std::size_t difference_quotient_jacobian(const RhsFunction& f, double t, std::span<const double> y,
+                                         std::span<const double> fy, std::span<const double> ewt, double h,
+                                         std::span<double> jacobian, int* failure) {
+  const std::size_t n = y.size();
+  constexpr double kUround = std::numeric_limits<double>::epsilon();
+  constexpr double kMinIncMult = 1000.0;  // CVODE's MIN_INC_MULT
+  const double srur = std::sqrt(kUround);
+  double sum = 0.0;  // ||fy||_wrms, as N_VWrmsNorm
+  for (std::size_t i = 0; i < n; ++i) sum += (fy[i] * ewt[i]) * (fy[i] * ewt[i]);
+  const double fnorm = std::sqrt(sum / static_cast<double>(n));
+  const double min_inc = fnorm != 0.0 ? kMinIncMult * std::abs(h) * kUround * static_cast<double>(n) * fnorm : 1.0;
+  std::vector<double> yj(y.begin(), y.end()), ftemp(n);
+  std::size_t calls = 0;
+  for (std::size_t j = 0; j < n; ++j) {
+    const double inc = std::max(srur * std::abs(y[j]), min_inc / ewt[j]);
+    yj[j] = y[j] + inc;
+    const int r = f(t, yj, ftemp);
+    ++calls;
+    if (r != 0) {
+      if (failure) *failure = r;
+      return calls;
+    }
+    yj[j] = y[j];
+    const double inc_inv = 1.0 / inc;
+    // N_VLinearSum(inc_inv, ftemp, -inc_inv, fy, column j), which the
+    // serial vector computes as inc_inv (ftemp - fy).
+    for (std::size_t i = 0; i < n; ++i) jacobian[j * n + i] = inc_inv * (ftemp[i] - fy[i]);
+  }
+  if (failure) *failure = 0;
+  return calls;
+}
 
 CvodeIntegrator::CvodeIntegrator(CvodeOptions o) : options_(o) {
   if (!(o.rtol > 0.0) || !std::isfinite(o.rtol)) bad_setting("rtol", "finite and > 0", o.rtol);
@@ -147,6 +208,9 @@ CvodeStats CvodeIntegrator::run(const CvodeProblem& p, std::vector<double>& x, d
   std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter> ls(SUNLinSol_Dense(y.get(), a.get(), raw_context));
   require(ls.get(), "SUNLinSol_Dense");
   check(CVodeSetLinearSolver(mem.get(), ls.get(), a.get()), "CVodeSetLinearSolver");
+  data.cvode = mem.get();
+  const bool frozen_jacobian = options_.frozen_mode_jacobian && p.freeze && p.rhs_frozen;
+  if (frozen_jacobian) check(CVodeSetJacFn(mem.get(), jacobian_callback), "CVodeSetJacFn");
   check(CVodeSetMaxNumSteps(mem.get(), options_.max_steps), "CVodeSetMaxNumSteps");
   if (std::isfinite(options_.max_step)) check(CVodeSetMaxStep(mem.get(), options_.max_step), "CVodeSetMaxStep");
   check(CVodeSetStopTime(mem.get(), t_end), "CVodeSetStopTime");
@@ -220,7 +284,8 @@ CvodeStats CvodeIntegrator::run(const CvodeProblem& p, std::vector<double>& x, d
   }
   accumulate();
   stats.steps = static_cast<std::size_t>(total_steps);
-  stats.rhs_evaluations = static_cast<std::size_t>(total_rhs + total_ls_rhs);
+  stats.rhs_evaluations = static_cast<std::size_t>(total_rhs + total_ls_rhs) + data.jacobian_rhs;
+  stats.frozen_mode_jacobian = frozen_jacobian;
   stats.jacobian_evaluations = static_cast<std::size_t>(total_jac);
   stats.nonlinear_iterations = static_cast<std::size_t>(total_nli);
   stats.error_test_failures = static_cast<std::size_t>(total_etf);

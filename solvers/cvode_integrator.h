@@ -22,6 +22,16 @@
 // event_rearm_delay_s > 0 a fired g_k reads as its new sign for that long
 // (then a reversal is located at the end of the hold).
 //
+// Jacobian. A system that offers mode_at(t, x) and rhs_in_mode(t, x, mode,
+// dx) (the branches of its switches, as reference/cam_follower_system.h
+// has them) gets a dense difference-quotient Jacobian evaluated with the
+// mode frozen at the base state: column j = (f_m(y + inc_j e_j) - f(y)) /
+// inc_j with m = mode_at(t, y), the increments of CVODE's own
+// cvLsDenseDQJac (inc_j = max(sqrt(eps) |y_j|, min_inc / ewt_j), min_inc =
+// 1000 |h| eps n ||f(y)||_wrms), so no perturbation crosses a switch of the
+// right-hand side; where the model is smooth it is CVODE's Jacobian to the
+// bit. Other systems, or frozen_mode_jacobian = false, get CVODE's own.
+//
 // Every SUNDIALS return code is checked: a failure throws std::runtime_error
 // with the time, the flag name and message, and the last good state. All
 // SUNDIALS resources are owned RAII-style (cvode_integrator.cc).
@@ -29,6 +39,7 @@
 
 #include <functional>
 #include <limits>
+#include <memory>
 #include <span>
 #include <type_traits>
 #include <vector>
@@ -50,6 +61,25 @@ struct CvodeOptions {
   // velocity can chatter (a Zeno sequence of reversals ~1e-9 s apart, each
   // forcing a restart); holding g_k lets CVODE step through it. 0: no hold.
   double event_rearm_delay_s = 0.0;
+  // The mode-frozen difference-quotient Jacobian where the system offers
+  // its modes (see above); false: CVODE's own difference quotient.
+  bool frozen_mode_jacobian = true;
+};
+
+// The dense forward difference quotient of CVODE's cvLsDenseDQJac: column j
+// of `jacobian` (column-major, n x n) is (f(y + inc_j e_j) - fy) / inc_j with
+// inc_j = max(sqrt(eps) |y_j|, min_inc / ewt_j), where min_inc = 1000 |h| eps n
+// ||fy||_wrms(ewt) (1 when fy = 0). Returns the number of f calls (n, or
+// fewer if f returned nonzero, whose value it then gives as `failure`).
+using RhsFunction = std::function<int(double, std::span<const double>, std::span<double>)>;
+std::size_t difference_quotient_jacobian(const RhsFunction& f, double t, std::span<const double> y,
+                                         std::span<const double> fy, std::span<const double> ewt, double h,
+                                         std::span<double> jacobian, int* failure = nullptr);
+
+// A system whose right-hand side can be evaluated with its switches held.
+template <class S>
+concept ModeFrozenSystem = requires(const S& s, double t, std::span<const double> x, std::span<double> dx) {
+  s.rhs_in_mode(t, x, s.mode_at(t, x), dx);
 };
 
 struct CvodeStats : SolverStats {
@@ -58,6 +88,7 @@ struct CvodeStats : SolverStats {
   std::size_t events_located = 0;
   std::size_t restarts = 0;              // CVodeReInit calls after events
   std::size_t jacobian_evaluations = 0;
+  bool frozen_mode_jacobian = false;     // the mode-frozen Jacobian was used
   std::size_t nonlinear_iterations = 0;
   std::size_t error_test_failures = 0;
   bool stopped_by_event = false;
@@ -72,6 +103,10 @@ struct CvodeProblem {
   std::function<void(double, std::span<const double>)> observer;
   // Returns true to stop.
   std::function<bool(double, std::span<double>, std::size_t, int)> on_event;
+  // Optional (both or neither): freeze(t, y) holds the mode at y,
+  // rhs_frozen(t, y, dy) evaluates the right-hand side in the held mode.
+  std::function<void(double, std::span<const double>)> freeze;
+  std::function<void(double, std::span<const double>, std::span<double>)> rhs_frozen;
 };
 
 class CvodeIntegrator {
@@ -104,6 +139,14 @@ class CvodeIntegrator {
         return static_cast<int>(on_event(t, y, k, direction)) != 0;  // EventAction::kStop
       }
     };
+    if constexpr (ModeFrozenSystem<System>) {
+      using Mode = std::remove_cvref_t<decltype(system.mode_at(t0, std::span<const double>(x)))>;
+      auto mode = std::make_shared<Mode>();
+      p.freeze = [&system, mode](double t, std::span<const double> y) { *mode = system.mode_at(t, y); };
+      p.rhs_frozen = [&system, mode](double t, std::span<const double> y, std::span<double> dy) {
+        system.rhs_in_mode(t, y, *mode, dy);
+      };
+    }
     return run(p, x, t0, t_end, output_times);
   }
 

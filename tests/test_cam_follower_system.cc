@@ -310,3 +310,151 @@ TEST_CASE("a slow cam's contact force follows the work-load table quasi-statical
   }
   CHECK(worst <= kQuasiStaticN);
 }
+
+namespace {
+// A state of the basic case without surge on the rise (cam angle 60 deg),
+// roller in contact at the preload, with the follower velocity v3 and the
+// follower's position chosen so that the force on it without friction
+// (`free`, section 7.2) is `free_N`. free is linear in y3: two trial
+// positions give it.
+struct GuideProbe {
+  CamFollowerSystem sys;
+  explicit GuideProbe(CamFollowerParameters p) : sys(std::move(p)) {}
+  std::vector<double> state(double v3, double y3) const {
+    const std::size_t n = sys.degrees_of_freedom();
+    std::vector<double> x = sys.initial_state();
+    x[0] = 60.0 * std::numbers::pi / 180.0;
+    x[2] = sys.lift().at(x[0]).s;  // s + y1 - y2 = 0: F_v = F_p
+    x[3] = y3;
+    x[n + 3] = v3;
+    return x;
+  }
+  double free_N(const std::vector<double>& x) const {
+    const SystemSample s = sys.sample(0.0, x);
+    return s.friction_force_N + sys.derived().follower_mass_kg * s.follower_accel_m_per_s2;
+  }
+  double max_friction_N(const std::vector<double>& x) const {
+    const SystemSample s = sys.sample(0.0, x);
+    return sys.derived().friction_factor * s.vertical_force_N * std::abs(std::tan(s.pressure_angle_rad));
+  }
+  std::vector<double> with_free(double v3, double free_target_N) const {
+    const std::vector<double> a = state(v3, 0.0), b = state(v3, 1e-6);
+    const double fa = free_N(a), fb = free_N(b);
+    return state(v3, 1e-6 * (free_target_N - fa) / (fb - fa));
+  }
+};
+
+CamFollowerParameters basic_without_surge() {
+  CamFollowerParameters p = thesis_basic_parameters();
+  p.spring.surge = false;
+  return p;
+}
+}  // namespace
+
+TEST_CASE("the guide friction slides at the Coulomb force and holds a follower in the stick band",
+          "[system][friction]") {
+  const GuideProbe g(basic_without_surge());
+  const double v_stick = CamFollowerSystem::kStickVelocity_m_per_s;
+  const double tau = CamFollowerSystem::kStickRelaxation_s;
+  const double f_max = g.max_friction_N(g.state(0.0, 0.0));
+  REQUIRE(f_max > 1.0);  // N: the rise's pressure angle gives the guide a real load
+  constexpr double kRounding = 1e-12;  // relative: a few roundings of ~10 N sums
+  auto friction = [&](const std::vector<double>& x) { return g.sys.sample(0.0, x).friction_force_N; };
+  auto accel = [&](const std::vector<double>& x) { return g.sys.sample(0.0, x).follower_accel_m_per_s2; };
+  // Sliding: the Coulomb force against the velocity, whatever pushes.
+  for (double free : {-2.0 * f_max, 0.5 * f_max, 2.0 * f_max}) {
+    CHECK(friction(g.with_free(0.1, free)) == Approx(f_max).epsilon(kRounding));
+    CHECK(friction(g.with_free(-0.1, free)) == Approx(-f_max).epsilon(kRounding));
+    CHECK(friction(g.with_free(2.0 * v_stick, free)) == Approx(f_max).epsilon(kRounding));
+  }
+  // At rest, held by less than F_max: the friction is the pushing force and
+  // the follower does not move, to the bit.
+  for (double free : {-0.5 * f_max, 0.0, 0.9 * f_max}) {
+    const std::vector<double> x = g.with_free(0.0, free);
+    CHECK(accel(x) == 0.0);
+    CHECK(friction(x) == Approx(g.free_N(x)).epsilon(kRounding));
+  }
+  // A velocity left in the band decays over tau; beyond F_max the follower
+  // breaks away at F_max, the way it is pushed.
+  for (double v : {0.5 * v_stick, -v_stick}) {
+    CHECK(accel(g.with_free(v, 0.5 * f_max)) == Approx(-v / tau).epsilon(1e-6));  // 1e-7 N against 10 N sums
+  }
+  for (double sign : {-1.0, 1.0}) {
+    const std::vector<double> x = g.with_free(0.5 * v_stick, sign * 2.0 * f_max);
+    CHECK(friction(x) == Approx(sign * f_max).epsilon(kRounding));
+    CHECK(accel(x) * sign > 0.0);
+  }
+  // Breaking away, the friction is continuous across the band's edge: the
+  // same bits just inside and just outside.
+  CHECK(accel(g.with_free(v_stick, 2.0 * f_max)) == accel(g.with_free(v_stick * (1.0 + 1e-9), 2.0 * f_max)));
+  // The friction event changes sign at both edges and at zero velocity.
+  auto g1 = [&](double v) {
+    double values[3];
+    g.sys.values(0.0, g.with_free(v, 0.5 * f_max), std::span<double>(values, g.sys.count()));
+    return values[CamFollowerSystem::kFrictionEvent];
+  };
+  const double e = 1e-6;
+  CHECK(g1(v_stick * (1 + e)) > 0.0);
+  CHECK(g1(v_stick * (1 - e)) < 0.0);
+  CHECK(g1(-v_stick * (1 - e)) > 0.0);
+  CHECK(g1(-v_stick * (1 + e)) < 0.0);
+  CHECK(g1(0.0) == 0.0);
+  // Without contact there is no friction, in the band or out of it.
+  for (double v : {0.0, 0.5 * v_stick, 0.1}) {
+    std::vector<double> x = g.with_free(v, 0.5 * f_max);
+    x[2] += 1e-3;  // roller 1 mm off the cam
+    CHECK(friction(x) == 0.0);
+  }
+}
+
+TEST_CASE("the right-hand side in a frozen mode is the right-hand side in its own mode, to the bit, and "
+          "keeps its branch across a switch",
+          "[system][friction][jacobian]") {
+  for (bool surge : {true, false}) {
+    CamFollowerParameters p = thesis_basic_parameters();
+    p.spring.surge = surge;
+    const GuideProbe g(p);
+    const CamFollowerSystem& sys = g.sys;
+    const double v_stick = CamFollowerSystem::kStickVelocity_m_per_s;
+    const double f_max = g.max_friction_N(g.state(0.0, 0.0));
+    std::vector<double> dx(sys.size()), frozen(sys.size());
+    int modes_seen[3] = {0, 0, 0};
+    for (double v : {-0.1, -v_stick, 0.0, 0.3 * v_stick, v_stick * (1 + 1e-9), 1.0}) {
+      for (double free : {-3.0 * f_max, -0.2 * f_max, 0.7 * f_max, 1.5 * f_max}) {
+        for (double off_m : {0.0, 1e-3}) {
+          std::vector<double> x = g.with_free(v, free);
+          x[2] += off_m;
+          sys.rhs(0.01, x, dx);
+          const CamFollowerSystem::Mode m = sys.mode_at(0.01, x);
+          CHECK(m.contact == (off_m == 0.0));
+          ++modes_seen[m.friction + 1];
+          sys.rhs_in_mode(0.01, x, m, frozen);
+          CHECK(frozen == dx);
+        }
+      }
+    }
+    CHECK(modes_seen[0] > 0);
+    CHECK(modes_seen[1] > 0);
+    CHECK(modes_seen[2] > 0);
+    // Held at rest, then evaluated just outside the band: the holding force
+    // still, where the state's own mode would slide at F_max.
+    const std::size_t n = sys.degrees_of_freedom();
+    std::vector<double> x = g.with_free(0.0, 0.5 * f_max);
+    const CamFollowerSystem::Mode held = sys.mode_at(0.0, x);
+    REQUIRE(held.friction == 0);
+    x[n + 3] = 2.0 * v_stick;
+    sys.rhs_in_mode(0.0, x, held, frozen);
+    sys.rhs(0.0, x, dx);
+    CHECK(frozen[n + 3] == Approx(-2.0 * v_stick / CamFollowerSystem::kStickRelaxation_s).epsilon(1e-6));
+    CHECK(dx[n + 3] < -0.1 * f_max / sys.derived().follower_mass_kg);
+    // In contact, then evaluated with the roller off the cam: the contact
+    // force goes negative instead of being clamped at zero.
+    x = g.with_free(0.1, 0.0);
+    const CamFollowerSystem::Mode closed = sys.mode_at(0.0, x);
+    REQUIRE(closed.contact);
+    x[2] += 1e-3;
+    sys.rhs_in_mode(0.0, x, closed, frozen);
+    sys.rhs(0.0, x, dx);
+    CHECK(frozen[n + 1] > dx[n + 1]);  // the shaft pulled back towards the roller by a negative F_v
+  }
+}
