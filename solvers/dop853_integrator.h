@@ -249,6 +249,7 @@ class Dop853Integrator
  private:
   friend class ExplicitRkDriver<Dop853Integrator, Dop853Options, Dop853Tableau::kStages>;
   using T = Dop853Tableau;
+  using Tableau = Dop853Tableau;
   using Sums = RkStageSums<Dop853Tableau>;
   using Dense = Dop853DenseOutput;
   static constexpr const char* kName = "Dop853Integrator";
@@ -260,81 +261,29 @@ class Dop853Integrator
 
   double controller_exponent() const { return 1.0 / 8.0 - 0.2 * options_.beta; }
 
-  template <class System>
-  static constexpr bool fuses_events() {
-    return RhsWithEventValues<System>;
-  }
-
-  struct StagePointers {
-    double* k[T::kStages];
-    explicit StagePointers(Work& w) {
-      for (int j = 0; j < T::kStages; ++j) k[j] = w.k[static_cast<std::size_t>(j)].data();
-    }
-  };
-
-  static double stage_time(int i, double t, double h, double t_next) {
-    return T::c[static_cast<std::size_t>(i)] == 1.0 ? t_next : t + T::c[static_cast<std::size_t>(i)] * h;
-  }
-
-  // Stage I's state came out non-finite: throws for the first non-finite
-  // derivative it read or, if they are all finite, for the state.
-  static void stage_failure(int stage, const double* xs, const double* const* k, double t,
-                            double h, double t_next, std::span<const double> x) {
-    const std::size_t n = x.size();
-    for (int j = 1; j < stage; ++j) check_stage_derivative(j, k[j], n, t, h, t_next, x);
-    check_state(xs, t, h, x);
-  }
-
-  static void check_stage_derivative(int j, const double* kj, std::size_t n, double t, double h,
-                                     double t_next, std::span<const double> x) {
-    const std::span<const double> derivative(kj, n);
-    if (integrator_detail::all_finite(derivative)) return;
-    const std::string where =
-        "at stage " + std::to_string(j + 1) + " of the step from t = " + integrator_detail::format_value(t);
-    check_derivative(derivative, where.c_str(), stage_time(j, t, h, t_next), h, x);
-  }
-
-  // Stage I (1..15): its state x + h sum_j a_Ij k_j (for I = 12, x_new), then
-  // k_I = f(t_I, state); for I = 12 with g not null, the event functions at
-  // (t_next, x_new) come with it.
-  template <int I, OdeSystem System>
-  static void stage(const System& system, double t, double h, double t_next,
-                    std::span<const double> x, Work& w, double* const* k, double* g) {
-    static_assert(T::a[I][I - 1] != 0.0, "a non-finite k_{I-1} shows in stage I's state");
-    constexpr bool last = I == kFsalStage;
-    const std::size_t n = x.size();
-    double* xs = last ? w.x_new.data() : w.xs.data();
-    if (!Sums::combine<I, true>(xs, x.data(), h, n, k, std::make_index_sequence<I>{})) {
-      stage_failure(I, xs, k, t, h, t_next, x);
-    }
-    const double ti = stage_time(I, t, h, t_next);
-    const std::span<const double> state(xs, n);
-    const std::span<double> derivative(k[I], n);
-    if constexpr (last && RhsWithEventValues<System>) {
-      if (g) {
-        system.rhs_and_values(ti, state, derivative, std::span<double>(g, w.g_new.size()));
-      } else {
-        system.rhs(ti, state, derivative);
-      }
-    } else {
-      system.rhs(ti, state, derivative);
-    }
-    // k_12 (the next k_0) and the dense stages feed no later state of this step.
-    if constexpr (I >= kFsalStage) check_stage_derivative(I, k[I], n, t, h, t_next, x);
-  }
-
-  // One trial step: stages 2..13 into w.k[1..12], x_new; returns err^2.
+  // One trial step: stages 2..13 into w.k[1..12], x_new; returns err^2. A
+  // SecondOrderSplitSystem takes the stages in pairs (1, 2) .. (11, 12)
+  // (ExplicitRkDriver::split_pair), with the same results.
   template <OdeSystem System>
   double attempt(const System& system, double t, double h, double t_next,
                  std::span<const double> x, Work& w, double* g) const {
+    const std::array<double*, T::kStages> k = stage_pointers(w);
+    if constexpr (SecondOrderSplitSystem<System>) {
+      with_half_size(x.size(), [&](auto n) { split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n); });
+    } else {
+      stages<1, kFsalStage>(system, t, h, t_next, x, w, k.data(), g);
+    }
+    // k_12 (the next step's k_0) feeds no later state of this step.
+    check_stage_derivative<kFsalStage>(k[kFsalStage], x.size(), t, h, t_next, x);
+    return error_square(x, w, k.data(), h);
+  }
+
+  // err^2 = E5^2 / (n (E5 + 0.01 E3)) (see the header comment).
+  double error_square(std::span<const double> x, Work& w, const double* const* k, double h) const {
     const std::size_t n = x.size();
-    const StagePointers p(w);
-    [&]<int... I>(std::integer_sequence<int, I...>) {
-      (stage<I + 1>(system, t, h, t_next, x, w, p.k, g), ...);
-    }(std::make_integer_sequence<int, kFsalStage>{});
     constexpr auto weights = std::make_index_sequence<kFsalStage>{};
-    Sums::combine<T::kE5Row, false>(w.xs.data(), nullptr, h, n, p.k, weights);
-    Sums::combine<T::kE3Row, false>(w.xs2.data(), nullptr, h, n, p.k, weights);
+    Sums::combine<T::kE5Row, false>(w.xs.data(), nullptr, h, n, k, weights);
+    Sums::combine<T::kE3Row, false>(w.xs2.data(), nullptr, h, n, k, weights);
     if (n == 0) return 0.0;
     double e5 = 0.0;
     double e3 = 0.0;
@@ -355,10 +304,10 @@ class Dop853Integrator
   void build_dense(const System& system, Dense& dense, double t, double t_next,
                    std::span<const double> x, Work& w, Stats& stats) const {
     const double h = t_next - t;
-    const StagePointers p(w);
-    stage<13>(system, t, h, t_next, x, w, p.k, nullptr);
-    stage<14>(system, t, h, t_next, x, w, p.k, nullptr);
-    stage<15>(system, t, h, t_next, x, w, p.k, nullptr);
+    const std::array<double*, T::kStages> k = stage_pointers(w);
+    stages<kFsalStage + 1, T::kStages - 1>(system, t, h, t_next, x, w, k.data(), nullptr);
+    // k_15 feeds no later state (only the dense rows).
+    check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], x.size(), t, h, t_next, x);
     stats.rhs_evaluations += kDenseStages;
     stats.dense_output_stages += kDenseStages;
     dense.assign(t, t_next, x, w.x_new, w.k);

@@ -200,8 +200,8 @@ class Rk45Integrator : public ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopr
  private:
   friend class ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopri5Tableau::kStages>;
   using Dense = Dopri5DenseOutput;
+  using Tableau = Dopri5Tableau;
   using Sums = RkStageSums<Dopri5Tableau>;
-  using Pair = Sums::Pair;
   static constexpr const char* kName = "Rk45Integrator";
   static constexpr int kStages = Dopri5Tableau::kStages;
   static constexpr int kFsalStage = kStages - 1;
@@ -210,11 +210,6 @@ class Rk45Integrator : public ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopr
   static constexpr int kErrorRow = Dopri5Tableau::kErrorRow;
 
   double controller_exponent() const { return 0.2 - 0.75 * options_.beta; }
-
-  template <class System>
-  static constexpr bool fuses_events() {
-    return RhsWithEventValues<System> || SplitWithEventValues<System>;
-  }
 
   template <OdeSystem System>
   double attempt(const System& system, double t, double h, double t_next,
@@ -232,81 +227,6 @@ class Rk45Integrator : public ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopr
     dense.assign(t, t_next, x, w.x_new, w.k);
   }
 
-  template <int Row, bool WithBase, class Count, std::size_t... J>
-  static bool combine(double* out, const double* base, double h, Count n,
-                      const double* const* k, std::index_sequence<J...> js) {
-    return Sums::combine<Row, WithBase>(out, base, h, n, k, js);
-  }
-  static Pair load_pair(const double* p) { return Sums::load_pair(p); }
-
-  template <std::size_t N>
-  using Fixed = std::integral_constant<std::size_t, N>;
-  static std::size_t twice(std::size_t n) { return 2 * n; }
-  template <std::size_t N>
-  static Fixed<2 * N> twice(Fixed<N>) { return {}; }
-
-  // Stage I's time: stages with c = 1 are evaluated at t_next itself, so FSAL
-  // sees the exact end time.
-  template <int I>
-  static double stage_time(double t, double h, double t_next) {
-    return (Dopri5Tableau::c[I] == 1.0) ? t_next : t + Dopri5Tableau::c[I] * h;
-  }
-
-  // Throws if k_I (the derivatives of stage I, 1..6) has a non-finite value.
-  template <int I>
-  static void check_stage_derivative(const double* k, std::size_t n, double t, double h,
-                                     double t_next, std::span<const double> x) {
-    const std::span<const double> derivative(k, n);
-    if (integrator_detail::all_finite(derivative)) return;
-    const std::string where = "at stage " + std::to_string(I + 1) +
-                              " of the step from t = " + integrator_detail::format_value(t);
-    check_derivative(derivative, where.c_str(), stage_time<I>(t, h, t_next), h, x);
-  }
-
-  // Stage I's state xs (1..6) has a non-finite value: throws for the
-  // derivative of stage I - 1 that made it so or, for the last stage, for the
-  // state itself (k_0 was checked when it was computed: FSAL, as the last
-  // step's k_6).
-  template <int I>
-  static void stage_state_failure(const double* xs, const double* const* k, double t, double h,
-                                  double t_next, std::span<const double> x) {
-    const std::size_t n = x.size();
-    if constexpr (I > 1) check_stage_derivative<I - 1>(k[I - 1], n, t, h, t_next, x);
-    if constexpr (I == Dopri5Tableau::kStages - 1) check_state(xs, t, h, x);
-  }
-
-  // Stage I (1..6) of a trial step: its state x + h sum_j a_Ij k_j, then
-  // k_I = f(t_I, state); the last stage's state is the 5th-order x_new and,
-  // when g is not null, the event functions at (t_next, x_new) come with it.
-  // The derivatives of a stage are checked through the next stage's state
-  // (or the error estimate): each takes k_{I-1} (k_6) with a nonzero
-  // coefficient, so a non-finite derivative makes it non-finite, and only
-  // then are the derivatives looked at, before any further evaluation: the
-  // same failures, with the same messages, as checking every k_I at once.
-  template <int I, OdeSystem System>
-  static void stage(const System& system, double t, double h, double t_next,
-                    std::span<const double> x, Work& w, double* const* k, double* g) {
-    using T = Dopri5Tableau;
-    static_assert(T::a[I][I - 1] != 0.0, "the check of k_{I-1} relies on it");
-    constexpr bool last = I == T::kStages - 1;
-    const std::size_t n = x.size();
-    double* xs = last ? w.x_new.data() : w.xs.data();
-    const bool finite = combine<I, true>(xs, x.data(), h, n, k, std::make_index_sequence<I>{});
-    if (!finite) stage_state_failure<I>(xs, k, t, h, t_next, x);
-    const double ti = stage_time<I>(t, h, t_next);
-    const std::span<const double> state(xs, n);
-    const std::span<double> derivative(k[I], n);
-    if constexpr (last && RhsWithEventValues<System>) {
-      if (g) {
-        system.rhs_and_values(ti, state, derivative, std::span<double>(g, w.g_new.size()));
-      } else {
-        system.rhs(ti, state, derivative);
-      }
-    } else {
-      system.rhs(ti, state, derivative);
-    }
-  }
-
   // One trial step: stages 2..7 into w.k[1..6], the 5th-order state into
   // w.x_new (and, with g, the event functions there into g); returns the
   // scaled error norm. Throws on a non-finite value.
@@ -316,108 +236,31 @@ class Rk45Integrator : public ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopr
     using T = Dopri5Tableau;
     static_assert(T::e[T::kStages - 1] != 0.0, "the check of k_6 relies on it");
     const std::size_t n = x.size();
-    double* const k[T::kStages] = {w.k[0].data(), w.k[1].data(), w.k[2].data(), w.k[3].data(),
-                                   w.k[4].data(), w.k[5].data(), w.k[6].data()};
-    [&]<int... I>(std::integer_sequence<int, I...>) {
-      (stage<I + 1>(system, t, h, t_next, x, w, k, g), ...);
-    }(std::make_integer_sequence<int, T::kStages - 1>{});
-    const bool finite = combine<kErrorRow, false>(w.xs.data(), nullptr, h, n, k,
-                                                  std::make_index_sequence<T::kStages>{});
+    const std::array<double*, T::kStages> k = stage_pointers(w);
+    stages<1, T::kStages - 1>(system, t, h, t_next, x, w, k.data(), g);
+    const bool finite = Sums::combine<kErrorRow, false>(w.xs.data(), nullptr, h, n, k.data(),
+                                                        std::make_index_sequence<T::kStages>{});
     if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], n, t, h, t_next, x);
     return error_mean_square(x, w.x_new, w.xs);
   }
 
-  // attempt_step for a SecondOrderSplitSystem, with the same arithmetic and
-  // so the same results. A stage's positions x_q + h sum_j a_Ij v_j read only
-  // the velocities of the earlier stages (the position half of k_j is stage
-  // j's velocity), so once stage I's state is known, stage I + 1's positions
-  // are too; the position terms of the two stages (nearly all of the cost)
-  // are then evaluated side by side, one after the other with no data
-  // between them, so the processor overlaps them. Stages go in pairs (1, 2),
-  // (3, 4), (5, 6). The checks are those of attempt_step, at the same
-  // points: a stage's state is checked, whole, before its accelerations are
-  // evaluated.
+  // attempt_step for a SecondOrderSplitSystem: the stages in pairs (1, 2),
+  // (3, 4), (5, 6) (ExplicitRkDriver::split_pair), with the same arithmetic
+  // and so the same results.
   template <SecondOrderSplitSystem System>
   double attempt_step_split(const System& system, double t, double h, double t_next,
                             std::span<const double> x, Work& w, double* g) const {
-    // The cam-follower sizes (7 and 4 DOF) with the loops unrolled, any other
-    // at run time: the same operations; the unrolled ones 3 % faster on the
-    // basic case (measured A/B, warm).
-    switch (x.size()) {
-      case 14: return attempt_step_split(system, t, h, t_next, x, w, g, Fixed<7>{});
-      case 8: return attempt_step_split(system, t, h, t_next, x, w, g, Fixed<4>{});
-      default: return attempt_step_split(system, t, h, t_next, x, w, g, x.size() / 2);
-    }
-  }
-  template <SecondOrderSplitSystem System, class Half>
-  double attempt_step_split(const System& system, double t, double h, double t_next,
-                            std::span<const double> x, Work& w, double* g, Half n) const {
     using T = Dopri5Tableau;
     static_assert(T::e[T::kStages - 1] != 0.0, "the check of k_6 relies on it");
-    double* const k[T::kStages] = {w.k[0].data(), w.k[1].data(), w.k[2].data(), w.k[3].data(),
-                                   w.k[4].data(), w.k[5].data(), w.k[6].data()};
-    split_pair<1>(system, t, h, t_next, x, w, k, g, n);
-    split_pair<3>(system, t, h, t_next, x, w, k, g, n);
-    split_pair<5>(system, t, h, t_next, x, w, k, g, n);
-    const bool finite = combine<kErrorRow, false>(w.xs.data(), nullptr, h, twice(n), k,
-                                                  std::make_index_sequence<T::kStages>{});
-    if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], x.size(), t, h, t_next, x);
-    return error_mean_square(x, w.x_new, w.xs);
+    return with_half_size(x.size(), [&](auto n) {
+      const std::array<double*, T::kStages> k = stage_pointers(w);
+      split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n);
+      const bool finite = Sums::combine<kErrorRow, false>(w.xs.data(), nullptr, h, twice(n), k.data(),
+                                                          std::make_index_sequence<T::kStages>{});
+      if (!finite) check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], x.size(), t, h, t_next, x);
+      return error_mean_square(x, w.x_new, w.xs);
+    });
   }
-
-  // out[q] = in[q] for q < n, two at a time: with n fixed at compile time
-  // these are plain loads and stores, where std::copy (and a plain loop,
-  // which GCC turns back into one) calls memmove: 4 % of the basic case, in
-  // six calls per step (measured).
-  template <class Half>
-  static void copy_half(double* out, const double* in, Half n) {
-    std::size_t q = 0;
-    for (; q + 2 <= n; q += 2) {
-      const Pair v = load_pair(in + q);
-      std::memcpy(out + q, &v, sizeof v);
-    }
-    if (q < n) out[q] = in[q];
-  }
-
-  // Stages I and I + 1 of attempt_step_split; n = x.size() / 2.
-  template <int I, SecondOrderSplitSystem System, class Half>
-  static void split_pair(const System& system, double t, double h, double t_next,
-                         std::span<const double> x, Work& w, double* const* k, double* g,
-                         Half n) {
-    using T = Dopri5Tableau;
-    constexpr int J = I + 1;
-    constexpr bool last = J == T::kStages - 1;
-    const std::size_t size = twice(n);
-    const double* const kv[T::kStages] = {k[0] + n, k[1] + n, k[2] + n, k[3] + n,
-                                          k[4] + n, k[5] + n, k[6] + n};
-    double* const xi = w.xs.data();
-    double* const xj = last ? w.x_new.data() : w.xs2.data();
-    // Stage I's state, whole; its velocities are its position derivatives.
-    bool finite = combine<I, true>(xi, x.data(), h, n, k, std::make_index_sequence<I>{});
-    finite = combine<I, true>(xi + n, x.data() + n, h, n, kv, std::make_index_sequence<I>{}) &&
-             finite;
-    if (!finite) stage_state_failure<I>(xi, k, t, h, t_next, x);
-    copy_half(k[I], xi + n, n);
-    // Stage J's positions; then both stages' position terms, side by side.
-    const bool positions_finite =
-        combine<J, true>(xj, x.data(), h, n, k, std::make_index_sequence<J>{});
-    const double ti = stage_time<I>(t, h, t_next);
-    const double tj = stage_time<J>(t, h, t_next);
-    const typename System::PositionTerms terms_i = system.position_terms(ti, xi);
-    const typename System::PositionTerms terms_j = system.position_terms(tj, xj);
-    system.accelerations(ti, xi, xi + n, terms_i, k[I] + n);
-    // Stage J's velocities, with stage I's accelerations.
-    finite = combine<J, true>(xj + n, x.data() + n, h, n, kv, std::make_index_sequence<J>{}) &&
-             positions_finite;
-    if (!finite) stage_state_failure<J>(xj, k, t, h, t_next, x);
-    copy_half(k[J], xj + n, n);
-    system.accelerations(tj, xj, xj + n, terms_j, k[J] + n);
-    if constexpr (last && SplitWithEventValues<System>) {
-      if (g) system.values_with(tj, std::span<const double>(xj, size), terms_j,
-                                std::span<double>(g, w.g_new.size()));
-    }
-  }
-
 };
 
 }  // namespace coscad

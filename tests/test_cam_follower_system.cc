@@ -13,6 +13,7 @@
 #include "engine/run.h"
 #include "reference/cam_follower_system.h"
 #include "reference/return_spring.h"
+#include "solvers/dop853_integrator.h"
 #include "solvers/rk45_integrator.h"
 #include "tests/plain_view.h"
 
@@ -147,15 +148,19 @@ TEST_CASE("the split right-hand side is the right-hand side to the bit, and RK45
         CHECK(split == dx);
       }
     }
-    // One cycle with its events, through the paired stages and the plain ones.
+    // One cycle with its events, through the paired stages and the plain
+    // ones, for RK45 and DOP853 alike.
     Rk45Options o;
     o.rtol = 1e-7;
     o.atol = 1e-11;
+    Dop853Options o8;
+    o8.rtol = o.rtol;
+    o8.atol = o.atol;
     const double t_end = 2.0 * std::numbers::pi / sys.derived().omega_rad_per_s;
-    auto run = [&](const auto& system) {
+    auto run = [&](const auto& integrator, const auto& system) {
       std::vector<double> state = sys.initial_state(), out;
       std::vector<double> events;
-      const Rk45Stats s = Rk45Integrator(o).integrate(
+      const ExplicitRkStats s = integrator.integrate(
           system, state, 0.0, t_end, uniform_grid(0.0, t_end / 360.0, 360),
           [&](double, std::span<const double> u) { out.insert(out.end(), u.begin(), u.end()); },
           system, [&](double t, std::span<double>, std::size_t, int) { events.push_back(t); });
@@ -163,12 +168,14 @@ TEST_CASE("the split right-hand side is the right-hand side to the bit, and RK45
       return std::tuple(s.steps, s.rhs_evaluations, events, out);
     };
     const testing::PlainView<CamFollowerSystem> plain{sys};
-    const auto a = run(sys);
-    const auto b = run(plain);
-    CHECK(std::get<0>(a) == std::get<0>(b));
-    CHECK(std::get<1>(a) == std::get<1>(b));
-    CHECK(std::get<2>(a) == std::get<2>(b));
-    CHECK(std::get<3>(a) == std::get<3>(b));
+    auto same = [](const auto& a, const auto& b) {
+      CHECK(std::get<0>(a) == std::get<0>(b));
+      CHECK(std::get<1>(a) == std::get<1>(b));
+      CHECK(std::get<2>(a) == std::get<2>(b));
+      CHECK(std::get<3>(a) == std::get<3>(b));
+    };
+    same(run(Rk45Integrator(o), sys), run(Rk45Integrator(o), plain));
+    same(run(Dop853Integrator(o8), sys), run(Dop853Integrator(o8), plain));
   }
 }
 
