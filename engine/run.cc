@@ -27,6 +27,30 @@ std::shared_ptr<const CamProgram> shape_program(const Case& c, std::shared_ptr<c
   if (c.lift_error.reference_motion == "program") return ideal;
   ProgramSpec spec = c.model.program;
   spec.motion = c.lift_error.reference_motion;
+  if (c.model.program.motion == "table") {
+    // A whole-cam table: its segments (given, or found in it) with the
+    // travels the table gives them. The fit's levels drift within the
+    // rounding over a found dwell, so the last stroke takes up what keeps
+    // the law program closed (micrometres, immaterial to the shape).
+    spec.segments = ideal->segment_specs();
+    spec.table.reset();
+    double closure = 0.0;
+    std::size_t last_move = spec.segments.size();
+    for (std::size_t i = 0; i < spec.segments.size(); ++i) {
+      SegmentSpec& s = spec.segments[i];
+      s.motion.clear();
+      s.table.reset();
+      s.table_file.clear();
+      s.lift_m = ideal->segments()[i].travel_m;
+      if (s.kind == SegmentKind::dwell) continue;
+      closure += s.kind == SegmentKind::rise ? s.lift_m : -s.lift_m;
+      last_move = i;
+    }
+    if (last_move < spec.segments.size()) {
+      SegmentSpec& s = spec.segments[last_move];
+      s.lift_m += s.kind == SegmentKind::rise ? -closure : closure;
+    }
+  }
   for (SegmentSpec& s : spec.segments) s.motion.clear();
   return std::make_shared<const CamProgram>(spec);
 }

@@ -111,6 +111,70 @@ void CamProgram::add_segments_from_table(const ProgramSpec& spec) {
   segments_spec_ = std::move(found);
 }
 
+bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
+  const std::vector<SegmentSpec>& segs = segments_spec_;
+  const std::size_t n = segs.size();
+  if (n < 2 || (segs.front().kind != SegmentKind::dwell && segs.back().kind != SegmentKind::dwell)) return false;
+  const LiftTable& t = *spec.table;
+  const double tol = table_level_tolerance(tables_.front()->summary());
+  stretch_of_.assign(n, nullptr);
+  dwell_level_.assign(n, 0.0);
+  // Dwells: the mean of their rows, each of which must hold it.
+  double start = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (segs[i].kind == SegmentKind::dwell) {
+      double sum = 0.0;
+      std::vector<std::size_t> rows;
+      for (std::size_t k = 0; k < t.angle_deg.size(); ++k) {
+        if (t.angle_deg[k] >= start - 1e-6 && t.angle_deg[k] <= segs[i].end_deg + 1e-6) rows.push_back(k);
+      }
+      if (segs[i].end_deg >= 360.0 - 1e-6 && t.angle_deg.back() < 360.0 - 1e-6) rows.push_back(0);  // the wrap row
+      for (std::size_t k : rows) sum += t.lift_m[k];
+      const double level = rows.empty() ? tables_.front()->at(start * kDegToRad).s : sum / static_cast<double>(rows.size());
+      for (std::size_t k : rows) {
+        if (std::abs(t.lift_m[k] - level) > tol) {
+          throw_input_error(t.source + ":" + std::to_string(t.line[k]) + ": field 2",
+                            "a lift within " + format_number(tol) + " m of the level " + format_number(level) +
+                                " m of the dwell program.segment[" + std::to_string(i + 1) + "] (" +
+                                format_number(start) + "-" + format_number(segs[i].end_deg) + " deg)",
+                            format_number(t.lift_m[k]) + " m");
+        }
+      }
+      dwell_level_[i] = level;
+    }
+    start = segs[i].end_deg;
+  }
+  // A dwell split across 0 deg is one dwell: one level.
+  if (segs.front().kind == SegmentKind::dwell && segs.back().kind == SegmentKind::dwell) {
+    dwell_level_.front() = dwell_level_.back() = 0.5 * (dwell_level_.front() + dwell_level_.back());
+  }
+  std::vector<std::shared_ptr<const TableCurve>> stretches;
+  start = 0.0;
+  for (std::size_t i = 0; i < n;) {
+    if (segs[i].kind == SegmentKind::dwell) {
+      start = segs[i].end_deg;
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j + 1 < n && segs[j + 1].kind != SegmentKind::dwell) ++j;
+    const double before = dwell_level_[(i + n - 1) % n], after = dwell_level_[(j + 1) % n];
+    std::shared_ptr<const TableCurve> curve;
+    try {
+      curve = std::make_shared<const TableCurve>(t, false, start, segs[j].end_deg, spec.table_rounding_m,
+                                                 spec.table_smoothing, before, after);
+    } catch (const InputError& e) {
+      throw InputError("program.segment[" + std::to_string(i + 1) + "]: " + e.what());
+    }
+    stretches.push_back(curve);
+    for (std::size_t k = i; k <= j; ++k) stretch_of_[k] = curve;
+    start = segs[j].end_deg;
+    i = j + 1;
+  }
+  tables_ = std::move(stretches);
+  return true;
+}
+
 CamProgram::CamProgram(const ProgramSpec& spec) {
   const bool whole_table = spec.motion == "table";
   if (!whole_table && !(std::isfinite(spec.lift_m) && spec.lift_m > 0.0 && spec.lift_m <= 1.0)) {
@@ -126,6 +190,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
                                                          spec.table_smoothing, std::nullopt));
     level_tolerance_ = table_level_tolerance(tables_.front()->summary());
     if (!spec.segments_given) add_segments_from_table(spec);
+    else fit_table_stretches(spec);
   }
   if (segments_spec_.empty()) {
     throw_input_error("program.segment", "at least one segment covering 0-360 deg", "none");
@@ -140,9 +205,30 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
                         "an angle in (" + format_number(start_deg) + ", 360] deg (after the previous end)",
                         format_number(s.end_deg));
     }
+    // A whole-cam table sets every segment's lift: a segment's own motion,
+    // travel or table would be ignored, so it is refused.
+    if (whole_table && spec.segments_given) {
+      if (!s.motion.empty() && s.motion != "table") {
+        throw_input_error(key + ".motion", "no motion of its own (program.motion = table: every segment reads the table)",
+                          "'" + s.motion + "'");
+      }
+      if (s.lift_m != 0.0) {
+        throw_input_error(key + ".lift_m", "no travel of its own (program.motion = table: the table sets it)",
+                          format_number(s.lift_m));
+      }
+      if (s.table || !s.table_file.empty()) {
+        throw_input_error(key + ".table_file", "no table of its own (program.motion = table reads program.table_file)",
+                          "'" + s.table_file + "'");
+      }
+    }
     Segment seg{s.kind, start_deg * kDegToRad, s.end_deg * kDegToRad, level, 0.0, nullptr, nullptr};
     const std::string& motion = s.motion.empty() ? spec.motion : s.motion;
-    if (whole_table) {
+    if (whole_table && !stretch_of_.empty()) {
+      seg.table = stretch_of_[i];  // null on a dwell: held at its level
+      seg.start_level_m = seg.table ? seg.table->at(seg.start_rad).s : dwell_level_[i];
+      level = seg.table ? seg.table->at(seg.end_rad).s : dwell_level_[i];
+      seg.travel_m = s.kind == SegmentKind::dwell ? 0.0 : std::abs(level - seg.start_level_m);
+    } else if (whole_table) {
       seg.table = tables_.front();
       seg.start_level_m = seg.table->at(seg.start_rad).s;
       level = seg.table->at(seg.end_rad).s;

@@ -83,6 +83,8 @@ class CamProgram final : public LiftProfile {
   std::vector<double> acceleration_discontinuities() const override;
   std::size_t segment_index(double theta_rad) const;  // inline below
   const std::vector<Segment>& segments() const { return segments_; }
+  // The segments as specified: given, or found in a whole-cam table.
+  const std::vector<SegmentSpec>& segment_specs() const { return segments_spec_; }
   double max_level_m() const { return max_level_; }
   // A dwell held at the highest level of the program (the "upper dwell" of
   // Tables 6.3 and later).
@@ -115,6 +117,13 @@ class CamProgram final : public LiftProfile {
   std::size_t piece_index(double w) const;  // w in [0, 2 pi)
   static LiftValues piece_at(const Piece& p, double w);
   void add_segments_from_table(const ProgramSpec& spec);
+  // A whole-cam table with given segments that start or end with a dwell:
+  // one rest-to-rest fit per stretch of motion between two dwells, the
+  // dwells held at their rows' mean (docs/lift-tables.md, "Segment ends").
+  // Returns false (the periodic fit is kept) when a stretch would cross 0 deg.
+  bool fit_table_stretches(const ProgramSpec& spec);
+  std::vector<std::shared_ptr<const TableCurve>> stretch_of_;  // per given segment; null for a dwell
+  std::vector<double> dwell_level_;                          // per given segment
   void check_continuity();
 
   std::vector<SegmentSpec> segments_spec_;  // given, or found in a whole-cam table

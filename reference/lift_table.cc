@@ -17,8 +17,6 @@ constexpr double kAngleMatchDeg = 1e-6;
 // before it) agrees to two roundings: each is off by up to half a quantum,
 // plus 1e-12 m for lifts written with every digit.
 double two_roundings(double q) { return 2.0 * q + 1e-12; }
-// Rows at rest added on each side of a segment table (see the constructor).
-constexpr std::size_t kRestRows = 8;
 
 std::string row_at(const LiftTable& t, std::size_t i) {
   return t.source + ":" + std::to_string(t.line[i]);
@@ -27,7 +25,7 @@ std::string row_at(const LiftTable& t, std::size_t i) {
 
 TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, double end_deg,
                        std::optional<double> rounding_m, std::optional<double> smoothing,
-                       std::optional<double> start_level_m) {
+                       std::optional<double> start_level_m, std::optional<double> end_level_m) {
   const std::size_t rows = t.angle_deg.size();
   if (rows < kMinTableRows) {
     throw_input_error(t.source, "at least " + std::to_string(kMinTableRows) + " data lines of cam angle and lift",
@@ -109,38 +107,31 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
     knot_deg_.push_back(t.angle_deg[i]);
   }
   summary_.points = x.size();
-  if (!periodic) {
-    if (start_level_m) {
-      // The curve starts where the program is: a step in lift would be an
-      // impulse in the contact force. A weight of 1e6 holds it there.
-      constexpr double kPinnedWeight = 1e-3;
-      y.front() = *start_level_m;
-      dy.front() = summary_.dy_m * kPinnedWeight;
-    }
-    // A segment starts and ends at rest, as its neighbours do (a dwell, or
-    // a law from rest to rest): rows at the end levels continue the table
-    // on both sides at its end spacings, so the fit's ends have the
-    // neighbours' zero slope, not the free slope of natural end conditions.
-    // Read only between start and end.
-    const double h0 = x[1] - x[0], h1 = x[x.size() - 1] - x[x.size() - 2];
-    const double y0 = y.front(), y1 = y.back(), x0 = x.front(), x1 = x.back();
-    for (std::size_t k = 1; k <= kRestRows; ++k) {
-      x.insert(x.begin(), x0 - static_cast<double>(k) * h0);
-      y.insert(y.begin(), y0);
-      dy.insert(dy.begin(), summary_.dy_m);
-      x.push_back(x1 + static_cast<double>(k) * h1);
-      y.push_back(y1);
-      dy.push_back(summary_.dy_m);
-    }
-  }
-  summary_.smoothing = smoothing ? *smoothing : static_cast<double>(x.size());
+  // Default SM: N for the periodic fit (the chi-square of the rounding);
+  // 4 N for a rest-to-rest fit, whose ends hold the corners the periodic
+  // fit would round: what is left to smooth is the rounding ripple inside,
+  // which excites the follower's residual vibration (the RMS deviation
+  // measured 1.04-1.36 times the closed form's at N, 1.00-1.11 at 4 N, for
+  // the five C2 laws at 0.5 and 1 deg; docs/lift-tables.md).
+  constexpr double kRestSmoothingPerRow = 4.0;
+  const double rows_sm = static_cast<double>(x.size()) * (periodic ? 1.0 : kRestSmoothingPerRow);
+  summary_.smoothing = smoothing ? *smoothing : rows_sm;
   summary_.smoothing_default = !smoothing.has_value();
-  spline_ = periodic ? SmoothingSpline::fit_periodic(x, y, dy, summary_.smoothing, 2.0 * std::numbers::pi)
-                     : SmoothingSpline::fit(x, y, dy, summary_.smoothing);
+  if (periodic) {
+    spline_ = SmoothingSpline::fit_periodic(x, y, dy, summary_.smoothing, 2.0 * std::numbers::pi);
+  } else {
+    // A segment starts and ends at rest, as its neighbours do (a dwell, or a
+    // law from rest to rest): the fit is the rest-to-rest spline, S = the
+    // level, S' = S'' = 0 at both ends, so that it joins a dwell or another
+    // law's rest with S, S', S'' continuous (docs/lift-tables.md, "Segment
+    // ends"). The start is where the program is; the end is the table's.
+    const double end_level = end_level_m ? *end_level_m : y.back();
+    spline_ = SmoothingSpline::fit_at_rest(x, y, dy, summary_.smoothing, start_level_m ? *start_level_m : y.front(),
+                                           end_level);
+  }
   double sum2 = 0.0;
-  const std::size_t offset = periodic ? 0 : kRestRows;  // the rest rows before the table's
   for (std::size_t k = 0; k < used.size(); ++k) {
-    const double r = spline_->a()[k + offset] - t.lift_m[used[k]];
+    const double r = spline_->a()[k] - t.lift_m[used[k]];
     summary_.max_deviation_m = std::max(summary_.max_deviation_m, std::abs(r));
     sum2 += r * r;
   }
@@ -149,7 +140,7 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
 
 LiftValues TableCurve::at(double theta) const {
   const SplineValue v = spline_->at(theta);
-  // d3s: 6 d_i of the interval (0 beyond the ends of a natural spline).
+  // d3s: 6 d_i of the interval (0 beyond the ends, where the curve is a line or at rest).
   const auto k = spline_->knots();
   double w = theta;
   if (spline_->period() > 0.0) w -= spline_->period() * std::floor((w - k.front()) / spline_->period());

@@ -1,16 +1,19 @@
 // Lift tables (a CAD export of a cam: cam angle against lift) turned into a
 // smooth program: the table is fitted by the Reinsch smoothing spline
-// (smoothing_spline.h), periodic over 360 degrees for a whole cam, natural
-// over one segment otherwise, and the fitted curve is the lift with its
-// derivatives (docs/model.md section 5.4; docs/lift-tables.md: the smoothing).
+// (smoothing_spline.h), periodic over 360 degrees for a whole cam, rest to
+// rest (S' = S'' = 0 at both ends) over one segment or one stretch of
+// motion between dwells, and the fitted curve is the lift with its
+// derivatives (docs/model.md section 5.4; docs/lift-tables.md: the smoothing
+// and the segment ends).
 //
 // Smoothing. Each tabulated lift carries the error of its rounding: a value
 // rounded to a quantum q is off by a uniform error of standard deviation
 // dy = q / sqrt(12). With that dy the chi-square of the true curve is about
 // the number of points N, so the default SM = N asks for a curve that departs
 // from the table no more than the rounding does, and is otherwise as smooth as
-// possible. q is the table's stated rounding (program.table_rounding_m) or the
-// one its decimals show (a lift written with three decimals in mm: 1 um).
+// possible (a rest-to-rest fit defaults to 4 N: docs/model.md R38). q is
+// the table's stated rounding (program.table_rounding_m) or the one its
+// decimals show (a lift written with three decimals in mm: 1 um).
 #pragma once
 
 #include <memory>
@@ -51,12 +54,13 @@ class TableCurve {
   // Whole cam (periodic): the table covers 0-360 deg (first angle 0, last
   // within its largest spacing of 360, a 360 row equal to the 0 row within
   // the rounding) and closes. One segment: the rows inside [start, end] deg,
-  // which the table must cover; the fit passes through start_level_m at the
-  // start (the level the program reaches there). Throws InputError naming
-  // the file and the line.
+  // which the table must cover; the fit is at rest at both ends, at
+  // start_level_m (the level the program reaches there; unset: the first
+  // row's lift) and at end_level_m (unset: the last row's). Throws
+  // InputError naming the file and the line.
   TableCurve(const LiftTable& table, bool periodic, double start_deg, double end_deg,
              std::optional<double> rounding_m, std::optional<double> smoothing,
-             std::optional<double> start_level_m);
+             std::optional<double> start_level_m, std::optional<double> end_level_m = std::nullopt);
 
   LiftValues at(double theta_rad) const;  // d3s from the cubic's d
   const TableFitSummary& summary() const { return summary_; }

@@ -96,6 +96,24 @@ class SmoothingSpline {
   static SmoothingSpline fit_periodic(std::span<const double> x, std::span<const double> y,
                                       std::span<const double> dy, double sm, double period);
 
+  // Rest to rest (docs/lift-tables.md, "Segment ends"): the smoothest cubic
+  // spline on the knots x_0 < ... < x_n (least Int S''^2 over [x_0, x_n])
+  // that starts at rest at start_level (S = start_level, S' = S'' = 0 at
+  // x_0), ends at rest at end_level, and meets Sum ((S(x_i) - y_i)/dy_i)^2
+  // <= SM. This is Reinsch's problem on a smaller space, the splines that
+  // join a constant on either side with S, S' and S'' continuous; a jerk
+  // step at an end stays possible. In the B-spline basis of the knots the
+  // end conditions fix the three coefficients nearest each end to the level,
+  // the rest follow from a banded system (bandwidth 3), and the multiplier
+  // is found by a safeguarded secant on log chi-square against log lambda.
+  // When SM is below the least chi-square the space allows (at lambda = 0)
+  // or above the one of the least-curvature spline (lambda -> infinity),
+  // the nearer limit is returned; constraint_sum() tells which. At least 6
+  // points; beyond the ends S is the end level.
+  static SmoothingSpline fit_at_rest(std::span<const double> x, std::span<const double> y,
+                                     std::span<const double> dy, double sm, double start_level,
+                                     double end_level);
+
   // Value and first two derivatives at any finite x (linear beyond the ends);
   // throws InputError for a non-finite x.
   SplineValue at(double x) const;

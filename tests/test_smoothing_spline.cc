@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 #include <vector>
@@ -546,4 +547,100 @@ TEST_CASE("thesis-like lift error: 181 points with tight dwells at SM = 35", "[s
                                     << interpolant_flank);
   CHECK(smoothed_slope < interpolant_slope);
   CHECK(smoothed_flank < interpolant_flank);
+}
+
+namespace {
+// Int S''^2 of a fitted spline: S'' is linear on each interval.
+double curvature_integral(const SmoothingSpline& s) {
+  double sum = 0.0;
+  const auto x = s.knots();
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double h = x[i + 1] - x[i];
+    const double f0 = 2.0 * s.c()[i], f1 = 2.0 * s.c()[i] + 6.0 * s.d()[i] * h;
+    sum += h * (f0 * f0 + f0 * f1 + f1 * f1) / 3.0;
+  }
+  return sum;
+}
+}  // namespace
+
+TEST_CASE("the rest-to-rest smoothing spline is at rest at its ends and solves its problem", "[spline]") {
+  // A cycloidal rise over uneven knots with noise of about dy.
+  std::mt19937_64 rng(20261217);
+  std::uniform_real_distribution<double> noise(-1.0, 1.0), jitter(-0.3, 0.3);
+  std::vector<double> x, y, dy;
+  constexpr int kIntervals = 60;
+  for (int i = 0; i <= kIntervals; ++i) {
+    const double u = (i + (i > 0 && i < kIntervals ? jitter(rng) : 0.0)) / kIntervals;
+    x.push_back(u);
+    y.push_back(u - std::sin(2.0 * std::numbers::pi * u) / (2.0 * std::numbers::pi) + 1e-3 * noise(rng));
+    dy.push_back(1e-3);
+  }
+  y.front() = 0.0;
+  y.back() = 1.0;
+  for (double sm : {5.0, 61.0, 244.0}) {
+    INFO("SM = " << sm);
+    const SmoothingSpline s = SmoothingSpline::fit_at_rest(x, y, dy, sm, 0.0, 1.0);
+    // The constraint is met (the secant stops at 1e-12 in log chi2).
+    CHECK(s.constraint_sum() == Approx(sm).epsilon(1e-9));
+    // At rest at both ends, to the bit, and beyond them.
+    for (double at : {x.front(), x.front() - 0.1}) {
+      const SplineValue v = s.at(at);
+      CHECK(v.s == 0.0);
+      CHECK(v.ds == 0.0);
+      CHECK(v.d2s == 0.0);
+    }
+    const SplineValue e = s.at(x.back());
+    CHECK(e.s == 1.0);
+    CHECK(e.ds == 0.0);
+    CHECK(e.d2s == 0.0);
+    // S, S', S'' continuous at every knot: the pieces (4.24) agree from
+    // both sides to rounding of O(1) values times O(1/h^2).
+    constexpr double kJoinAtol = 1e-8;
+    for (std::size_t i = 1; i < x.size(); ++i) {
+      const double h = x[i] - x[i - 1];
+      const double a = s.a()[i - 1], b = s.b()[i - 1], c = s.c()[i - 1], d = s.d()[i - 1];
+      CHECK(std::abs(a + h * (b + h * (c + h * d)) - s.a()[i]) <= kJoinAtol);
+      CHECK(std::abs(b + h * (2 * c + 3 * h * d) - s.b()[i]) <= kJoinAtol);
+      CHECK(std::abs(c + 3 * h * d - s.c()[i]) <= kJoinAtol * 1e2);
+    }
+    // Optimality: S minimises chi2 + (p/2) Int S''^2 over the rest-to-rest
+    // splines. The difference of two such fits (same levels) is a
+    // direction within that space; moving along it either way costs.
+    const SmoothingSpline other = SmoothingSpline::fit_at_rest(x, y, dy, sm * 1.7 + 3.0, 0.0, 1.0);
+    auto objective = [&](double eps) {
+      double chi2 = 0.0;
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        const double v = s.at(x[i]).s + eps * (other.at(x[i]).s - s.at(x[i]).s);
+        chi2 += (v - y[i]) * (v - y[i]) / (dy[i] * dy[i]);
+      }
+      // Int S''^2 of the blend, from the two splines' linear S'' per interval.
+      double curv = 0.0;
+      for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+        const double h = x[i + 1] - x[i];
+        auto f = [&](const SmoothingSpline& z, double t) { return 2.0 * z.c()[i] + 6.0 * z.d()[i] * t; };
+        const double f0 = f(s, 0) + eps * (f(other, 0) - f(s, 0)), f1 = f(s, h) + eps * (f(other, h) - f(s, h));
+        curv += h * (f0 * f0 + f0 * f1 + f1 * f1) / 3.0;
+      }
+      return chi2 + 0.5 * s.p() * curv;
+    };
+    const double j0 = objective(0.0);
+    for (double eps : {-1e-2, 1e-2, -0.3, 0.3}) CHECK(objective(eps) >= j0 * (1.0 - 1e-12));
+  }
+  // More smoothing, less curvature.
+  CHECK(curvature_integral(SmoothingSpline::fit_at_rest(x, y, dy, 244.0, 0.0, 1.0)) <
+        curvature_integral(SmoothingSpline::fit_at_rest(x, y, dy, 61.0, 0.0, 1.0)));
+  // A rest-to-rest spline is its own fit at SM = 0 (the least-squares fit
+  // in the space is unique and has chi2 = 0).
+  const SmoothingSpline s = SmoothingSpline::fit_at_rest(x, y, dy, 61.0, 0.0, 1.0);
+  std::vector<double> ys;
+  for (double xi : x) ys.push_back(s.at(xi).s);
+  const SmoothingSpline r = SmoothingSpline::fit_at_rest(x, ys, dy, 0.0, 0.0, 1.0);
+  constexpr double kReproduceAtol = 1e-10;  // the banded solve's rounding on O(1) values
+  for (double xi : {0.013, 0.25, 0.5, 0.77, 0.999}) {
+    CHECK(std::abs(r.at(xi).s - s.at(xi).s) <= kReproduceAtol);
+    CHECK(std::abs(r.at(xi).d2s - s.at(xi).d2s) <= 1e4 * kReproduceAtol);
+  }
+  CHECK_THROWS_WITH(SmoothingSpline::fit_at_rest(std::vector<double>{0, 1, 2, 3, 4}, std::vector<double>(5, 0.0),
+                                                 std::vector<double>(5, 1.0), 1.0, 0.0, 0.0),
+                    "rest-to-rest smoothing spline x: expected at least 6 points, got 5");
 }
