@@ -189,6 +189,24 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     tables_.push_back(std::make_shared<const TableCurve>(*spec.table, true, 0.0, 360.0, spec.table_rounding_m,
                                                          spec.table_smoothing, std::nullopt));
     level_tolerance_ = table_level_tolerance(tables_.front()->summary());
+    // A whole-cam table sets every segment's lift: a segment's own motion,
+    // travel or table would be ignored, so it is refused.
+    for (std::size_t i = 0; spec.segments_given && i < spec.segments.size(); ++i) {
+      const SegmentSpec& s = spec.segments[i];
+      const std::string key = "program.segment[" + std::to_string(i + 1) + "]";
+      if (!s.motion.empty() && s.motion != "table") {
+        throw_input_error(key + ".motion", "no motion of its own (program.motion = table: every segment reads the table)",
+                          "'" + s.motion + "'");
+      }
+      if (s.lift_m != 0.0) {
+        throw_input_error(key + ".lift_m", "no travel of its own (program.motion = table: the table sets it)",
+                          format_number(s.lift_m));
+      }
+      if (s.table || !s.table_file.empty()) {
+        throw_input_error(key + ".table_file", "no table of its own (program.motion = table reads program.table_file)",
+                          "'" + s.table_file + "'");
+      }
+    }
     if (!spec.segments_given) add_segments_from_table(spec);
     else fit_table_stretches(spec);
   }
@@ -204,22 +222,6 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
       throw_input_error(key + ".end_deg",
                         "an angle in (" + format_number(start_deg) + ", 360] deg (after the previous end)",
                         format_number(s.end_deg));
-    }
-    // A whole-cam table sets every segment's lift: a segment's own motion,
-    // travel or table would be ignored, so it is refused.
-    if (whole_table && spec.segments_given) {
-      if (!s.motion.empty() && s.motion != "table") {
-        throw_input_error(key + ".motion", "no motion of its own (program.motion = table: every segment reads the table)",
-                          "'" + s.motion + "'");
-      }
-      if (s.lift_m != 0.0) {
-        throw_input_error(key + ".lift_m", "no travel of its own (program.motion = table: the table sets it)",
-                          format_number(s.lift_m));
-      }
-      if (s.table || !s.table_file.empty()) {
-        throw_input_error(key + ".table_file", "no table of its own (program.motion = table reads program.table_file)",
-                          "'" + s.table_file + "'");
-      }
     }
     Segment seg{s.kind, start_deg * kDegToRad, s.end_deg * kDegToRad, level, 0.0, nullptr, nullptr};
     const std::string& motion = s.motion.empty() ? spec.motion : s.motion;

@@ -77,6 +77,10 @@ expect_failure("lift_short.csv:42: field 1: expected a last cam angle within 5 d
   simulate --set program.motion=table --set program.table_file=${DATA}/lift_short.csv --json out.json)
 expect_failure("lift_short.csv: expected a table covering its segment, 30-150 deg"
   simulate --set program.segment.2.motion=table --set program.segment.2.table_file=${DATA}/lift_short.csv --json out.json)
+# A whole-cam table sets every segment's lift: a segment's own motion is refused.
+expect_failure("coscad: error: program.segment[2].motion: expected no motion of its own (program.motion = table: every segment reads the table), got 'cycloidal'"
+  simulate --set program.motion=table --set program.table_file=${DATA}/../../data/cases/valve_cam_0p5deg.csv
+  --set program.segment.2.motion=cycloidal --json out.json)
 expect_failure("work_load_columns.csv:1: expected a header line 'cam_angle_deg,work_load_N', got 'cam_angle_deg,force'"
   simulate --set follower.work_load_file=${DATA}/work_load_columns.csv --json out.json --csv out.csv)
 expect_failure("program.table_file 'nosuch.csv': expected a readable CSV file, got no such readable file"
