@@ -189,7 +189,7 @@ const std::vector<KeyDef>& registry() {
     k.push_back(optional_number("program.table_smoothing", "(dimensionless chi-square bound of the table fit)",
                                 {0.0, 1e9, false, false}, "SM",
                                 [](Case& c) -> std::optional<double>& { return c.model.program.table_smoothing; },
-                                "the number of table rows"));
+                                "the number of table rows N for a periodic fit, 4 N for a stroke fitted from rest to rest"));
     k.push_back(optional_number("program.table_rounding_m", "m (the rounding of the tabulated lifts)",
                                 {0.0, 0.01, true, false}, "",
                                 [](Case& c) -> std::optional<double>& { return c.model.program.table_rounding_m; },
