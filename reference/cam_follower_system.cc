@@ -167,14 +167,14 @@ void CamFollowerSystem::event_values(const ContactState& c, std::span<const doub
   g[kContactEvent] = c.unclamped_force_N;
   // The friction switches from Coulomb to the holding force where the
   // follower enters the stick band |y3'| <= v_stick: g1 changes sign at both
-  // edges and at y3' = 0, weighted by |tan phi| so that there is no event
-  // where there is no friction (phi = 0 on a perfect dwell, where y3' only
-  // rings about zero). Inside the band the right-hand side is continuous
+  // edges and at y3' = 0, weighted by mu_g |tan phi| (F_max per unit F_v)
+  // so that there is no event where there is no friction (mu_g = 0, or
+  // phi = 0 on a perfect dwell, where y3' only rings about zero). Inside the band the right-hand side is continuous
   // and a held follower's velocity decays to zero without a sign change
   // (the relaxation of accelerate()), so a follower at rest, or hovering at
   // rounding level, gives no events.
   const double v3 = x[dof_ + 3];
-  g[kFrictionEvent] = v3 * (std::abs(v3) - kStickVelocity_m_per_s) * std::abs(c.tan_phi);
+  g[kFrictionEvent] = v3 * (std::abs(v3) - kStickVelocity_m_per_s) * (derived_.friction_factor * std::abs(c.tan_phi));
   if (!breaks_.empty()) {
     // m counts breaks continuously over unwrapped cam angle: cycle * n + i +
     // fraction of the way from break i to break i + 1.

@@ -109,9 +109,9 @@ class CamFollowerSystem {
   //   g0 = K_h cos^2(phi) (s + y1 - y2) + F_p, the unclamped vertical contact
   //        force: falling through zero is lift-off, rising is re-contact
   //        (F_v = max(0, g0) switches there);
-  //   g1 = y3' (|y3'| - v_stick) |tan phi|: zero at y3' = 0 and at the
-  //        edges of the stick band, where there is friction (on a perfect
-  //        dwell phi = 0 and g1 = 0, no event). The friction switches where
+  //   g1 = y3' (|y3'| - v_stick) mu_g |tan phi|: zero at y3' = 0 and at
+  //        the edges of the stick band, where there is friction (with
+  //        mu_g = 0, or on a perfect dwell where phi = 0, g1 = 0: no event). The friction switches where
   //        the follower enters the band; a reversal at speed crosses all three
   //        zeros within one step, an odd number of sign changes, so it is
   //        located as one event.

@@ -11,6 +11,8 @@
 #include <numbers>
 #include <vector>
 
+#include "engine/case_keys.h"
+#include "engine/run.h"
 #include "reference/cam_follower_system.h"
 #include "solvers/cvode_integrator.h"
 #include "solvers/rk45_integrator.h"
@@ -290,8 +292,8 @@ TEST_CASE("with no switch to freeze, CVODE with the mode-frozen Jacobian follows
   // runs are not identical to the bit: CVODE's quotient scales min_inc by
   // the step being attempted, which it does not publish; ours takes the step
   // CVodeGetCurrentStep reports, which differs after a failed attempt. So
-  // the two runs differ as two runs at rtol 1e-8 may: both within their
-  // global error of one another, with about the same work.
+  // the two runs differ as two runs at rtol 1e-8 may: about the same work
+  // and the same accuracy against a tight reference.
   CamFollowerParameters p = thesis_basic_parameters();
   p.follower.friction_coefficient = 0.0;
   const CamFollowerSystem sys(p);
@@ -313,19 +315,72 @@ TEST_CASE("with no switch to freeze, CVODE with the mode-frozen Jacobian follows
   const auto [frozen, frozen_out] = run(true);
   CHECK_FALSE(own.frozen_mode_jacobian);
   CHECK(frozen.frozen_mode_jacobian);
-  // Work within 5 % (measured: 1.2 % in steps, 1.3 % in Jacobians).
+  // Work within 5 % (measured: 0.6 % in steps, 3 % in Jacobians).
   CHECK(std::abs(static_cast<double>(frozen.steps) - static_cast<double>(own.steps)) <= 0.05 * static_cast<double>(own.steps));
   CHECK(std::abs(static_cast<double>(frozen.jacobian_evaluations) - static_cast<double>(own.jacobian_evaluations)) <=
         0.05 * static_cast<double>(own.jacobian_evaluations));
-  // States within 1e3 local tolerances (rtol |x| + atol per component): a
-  // multistep code's global error over a cycle (the same bound as the
-  // oscillator test above).
-  constexpr double kGlobalErrorPerTolerance = 1e3;
-  REQUIRE(frozen_out.size() == own_out.size());
-  double worst = 0.0;
-  for (std::size_t i = 0; i < own_out.size(); ++i) {
-    worst = std::max(worst, std::abs(frozen_out[i] - own_out[i]) / (kRtol * std::abs(own_out[i]) + kAtol));
+  // Accuracy: the largest error over the grid, in local tolerances (rtol
+  // |x| + atol per component), against RK45 at rtol 1e-12. The Jacobian
+  // only steers the Newton iteration, not the error control: the frozen
+  // one's error within twice CVODE's own (measured: 8.2e3 and 8.0e3).
+  Rk45Options ro;
+  ro.rtol = 1e-12;
+  ro.atol = 1e-16;
+  std::vector<double> y = sys.initial_state(), reference;
+  Rk45Integrator(ro).integrate(
+      sys, y, 0.0, t_end, uniform_grid(0.0, t_end / 360.0, 360),
+      [&](double, std::span<const double> u) { reference.insert(reference.end(), u.begin(), u.end()); }, sys,
+      [](double, std::span<double>, std::size_t, int) {});
+  REQUIRE(frozen_out.size() == reference.size());
+  REQUIRE(own_out.size() == reference.size());
+  auto error = [&](const std::vector<double>& out) {
+    double worst = 0.0;
+    for (std::size_t i = 0; i < reference.size(); ++i) {
+      worst = std::max(worst, std::abs(out[i] - reference[i]) / (kRtol * std::abs(reference[i]) + kAtol));
+    }
+    return worst;
+  };
+  const double own_error = error(own_out), frozen_error = error(frozen_out);
+  INFO("errors: CVODE's own Jacobian " << own_error << ", frozen " << frozen_error << " local tolerances");
+  CHECK(frozen_error <= 2.0 * own_error);
+}
+
+TEST_CASE("CVODE crosses a follower held in its guide without chatter, on every law and an offset follower",
+          "[cvode][friction]") {
+  // Where the friction holds the follower (the start of a rise whose
+  // acceleration steps; the dwells of an offset follower) the stick band
+  // keeps the right-hand side continuous. Without it CVODE took 13.7 and
+  // 16.8 times the cycloidal steps on parabolic and simple harmonic motion
+  // and failed on the offset follower. Work counts, not times: the same
+  // inputs give the same counts.
+  auto run = [](std::initializer_list<const char*> settings) {
+    Case c;
+    apply_assignment(c, "solver.method=cvode");
+    for (const char* s : settings) apply_assignment(c, s);
+    return simulate_case(c);
+  };
+  constexpr double kStepsOverCycloidal = 3.0;  // the target of the stick band (measured: 1.65 and 1.57)
+  const SimulationResult cycloidal = run({"program.motion=cycloidal"});
+  for (const char* law : {"program.motion=parabolic", "program.motion=simple_harmonic"}) {
+    const SimulationResult r = run({law});
+    INFO(law << ": " << r.stats.steps << " steps against cycloidal's " << cycloidal.stats.steps);
+    CHECK(static_cast<double>(r.stats.steps) <= kStepsOverCycloidal * static_cast<double>(cycloidal.stats.steps));
   }
-  INFO("largest difference " << worst << " local tolerances");
-  CHECK(worst <= kGlobalErrorPerTolerance);
+  // The offset follower with friction: CVODE and RK45 complete and agree
+  // with RK4 on the contact forces within the solvers suite's 0.5 %.
+  constexpr double kCrossSolverRtol = 0.005;
+  const SimulationResult cvode = run({"cam.offset_m=0.005"});
+  Case c;
+  apply_assignment(c, "cam.offset_m=0.005");
+  const SimulationResult rk4 = simulate_case(c);
+  apply_assignment(c, "solver.method=rk45");
+  const SimulationResult rk45 = simulate_case(c);
+  CHECK(static_cast<double>(cvode.stats.steps) <= kStepsOverCycloidal * static_cast<double>(cycloidal.stats.steps));
+  for (const SimulationResult* r : {&cvode, &rk45}) {
+    for (auto m : {&Criteria::contact_force_rise_max_N, &Criteria::contact_force_rise_min_N,
+                   &Criteria::contact_force_return_max_N, &Criteria::contact_force_return_min_N}) {
+      REQUIRE((r->criteria.*m).has_value());
+      CHECK((r->criteria.*m).value() == Approx((rk4.criteria.*m).value()).epsilon(kCrossSolverRtol));
+    }
+  }
 }
