@@ -3,7 +3,7 @@
 This is the peer a user would otherwise write: the 7-DOF cam-follower model
 of reference/cam_follower_system.cc (torsional drive theta_c, camshaft
 transverse y1, roller y2, follower y3, return-spring chain y4-y6), with the
-same contact clamp (jump), Coulomb friction, cam torque, contact stiffness
+same contact clamp (jump), Coulomb friction with the stick band, cam torque, contact stiffness
 K_h from the profile curvature (reference/contact.cc, kinematics.cc), preload
 (4.7), spring chain (return_spring.cc, stiffness-proportional damping split)
 and the thesis's basic program (cycloidal D-R-D-R-D 0-30-150-210-330-360 deg,
@@ -28,6 +28,9 @@ which writes the third-cycle trace, the criteria and the in-process time.
 import json
 import math
 import sys
+
+V_STICK = 1e-9    # m/s, CamFollowerSystem::kStickVelocity_m_per_s
+TAU_STICK = 1e-3  # s, CamFollowerSystem::kStickRelaxation_s
 import time
 
 import numpy as np
@@ -244,16 +247,22 @@ def make_model(p=BASIC):
         th, y1, y2, y3, y4, y5, y6, wc, v1, v2, v3, v4, v5, v6 = x.tolist()
         _, ds, tan_phi, _, g0 = contact(th, y1, y2)
         fv = g0 if g0 > 0.0 else 0.0
-        fr = ff * fv * abs(tan_phi)
-        if v3 < 0.0:
-            fr = -fr
-        elif v3 == 0.0:
-            fr = 0.0
         link = C_f * (v2 - v3) + K_f * (y2 - y3)
         f4 = C4 * (v3 - v4) + K4 * (y3 - y4)
         f3 = C3 * (v4 - v5) + K3 * (y4 - y5)
         f2 = C2 * (v5 - v6) + K2 * (y5 - y6)
         f1 = C1 * v6 + K1 * y6
+        # Coulomb friction with coscad's stick band (docs/model.md 7.2, R36):
+        # sliding, F_max against the velocity; within |v3| <= V_STICK the
+        # force that holds the follower, bounded by F_max.
+        fmax = ff * fv * abs(tan_phi)
+        if v3 > V_STICK:
+            fr = fmax
+        elif v3 < -V_STICK:
+            fr = -fmax
+        else:
+            hold = link - f4 - F_w + M_f * v3 * (1.0 / TAU_STICK)
+            fr = fmax if hold > fmax else (-fmax if hold < -fmax else hold)
         return [wc, v1, v2, v3, v4, v5, v6,
                 (K_sf * (w * t - th) + C_sf * (w - wc) - C_b * wc - fv * ds) / I_c,
                 (-C_vs * v1 - K_vs * y1 - fv + fp) / M_c,
