@@ -16,6 +16,9 @@
 //                           event functions (contact, friction reversal) and
 //                           a callback, as engine/run.cc calls it
 //   coscad RK45, no events  the same integrator without event functions
+//   coscad DOP853, events / no events
+//                           solvers/dop853_integrator.h (order 8, its 7th-order
+//                           dense output, DOP853's controller), the same way
 //   odeint dopri5, vector   Boost.Odeint runge_kutta_dopri5, controlled with
 //                           dense output (make_dense_output), integrate_times
 //                           over the grid, state std::vector<double>
@@ -57,9 +60,11 @@
 // rounding allows; RK45 with events restarts at each reversal and keeps its
 // order. Printed checks: the reference against RK45 at tau = 1e-12 (its own
 // convergence), odeint dopri5 at 1e-12 and ARKODE Verner 8 at 1e-12 (other
-// code, other order, no events). All agree to about 1/8 of the target: the
-// floor of E, the rounding of positions (ulp of 1e-2 m) times K_h summed over
-// 1e5-1e6 steps.
+// code, other order, no events): 0.10, 0.25 and 0.34 of the target on the
+// 3-cycle run. That is the floor of E (about 3e-8 N, every converging method
+// levels off there, whatever its tau below 1e-10), presumably the rounding
+// of the positions (ulp of 1e-2 m) times K_h, accumulated over 1e5-1e6
+// steps. A matched E near the target thus carries about 10 % of floor.
 // Target: E of coscad RK45 with events at tau = 1e-8.
 //
 // Matching: for every other method, tau is found by bisection in log tau on
@@ -75,7 +80,7 @@
 // speedup_vs_best_peer: X, X = (fastest peer's time) / (coscad's fastest
 // method's time), is the median of per-pair ratios of a final alternating
 // series between those two; coscad's methods for X are those the engine
-// runs, with events. rhs evaluations: coscad's own count (Rk45Stats); the
+// runs, with events. rhs evaluations: coscad's own count (ExplicitRkStats); the
 // peers', every call of the right-hand side through the adapter (initial
 // step probes and dense-output extras included).
 //
@@ -110,6 +115,7 @@
 #include "engine/lift_table_file.h"
 #include "engine/process_memory.h"
 #include "reference/cam_follower_system.h"
+#include "solvers/dop853_integrator.h"
 #include "solvers/rk45_integrator.h"
 
 namespace {
@@ -185,11 +191,10 @@ struct Method {
   Integrate run;
 };
 
-Run coscad_rk45(const Problem& p, Tolerance tol, bool events, std::vector<double>& states) {
-  coscad::Rk45Options o;
-  o.rtol = tol.rtol;
-  o.atol = tol.atol;
-  o.beta = p.rk45_beta;
+// One of coscad's explicit Runge-Kutta integrators (Rk45Integrator,
+// Dop853Integrator), set up as engine/run.cc sets it up.
+template <class Integrator, class Options>
+Run coscad_explicit_rk(const Problem& p, Options o, bool events, std::vector<double>& states) {
   o.max_steps = 100'000'000;  // as engine/run.cc
   std::vector<double> x = p.system.initial_state();
   std::size_t k = 0;
@@ -198,16 +203,31 @@ Run coscad_rk45(const Problem& p, Tolerance tol, bool events, std::vector<double
   };
   Run r;
   const double start = thread_cpu_seconds();
-  coscad::Rk45Stats stats;
+  coscad::ExplicitRkStats stats;
   if (events) {
     auto on_event = [&](double, std::span<double>, std::size_t, int) { ++r.events; };
-    stats = coscad::Rk45Integrator(o).integrate(p.system, x, 0.0, p.t_end, p.grid, observer, p.system, on_event);
+    stats = Integrator(o).integrate(p.system, x, 0.0, p.t_end, p.grid, observer, p.system, on_event);
   } else {
-    stats = coscad::Rk45Integrator(o).integrate(p.system, x, 0.0, p.t_end, p.grid, observer);
+    stats = Integrator(o).integrate(p.system, x, 0.0, p.t_end, p.grid, observer);
   }
   r.cpu_s = thread_cpu_seconds() - start;
   r.rhs_evaluations = stats.rhs_evaluations;
   return r;
+}
+
+Run coscad_rk45(const Problem& p, Tolerance tol, bool events, std::vector<double>& states) {
+  coscad::Rk45Options o;
+  o.rtol = tol.rtol;
+  o.atol = tol.atol;
+  o.beta = p.rk45_beta;
+  return coscad_explicit_rk<coscad::Rk45Integrator>(p, o, events, states);
+}
+
+Run coscad_dop853(const Problem& p, Tolerance tol, bool events, std::vector<double>& states) {
+  coscad::Dop853Options o;  // DOP853's own controller defaults, as engine/run.cc
+  o.rtol = tol.rtol;
+  o.atol = tol.atol;
+  return coscad_explicit_rk<coscad::Dop853Integrator>(p, o, events, states);
 }
 
 // Boost.Odeint on State (std::vector<double> or std::array<double, N>).
@@ -403,6 +423,12 @@ std::vector<Method> all_methods(const Problem& p, SUNContext ctx) {
   m.push_back({"coscad RK45, no events", true, false, [](const Problem& q, Tolerance t, std::vector<double>& s) {
                  return coscad_rk45(q, t, false, s);
                }});
+  m.push_back({"coscad DOP853, events", true, true, [](const Problem& q, Tolerance t, std::vector<double>& s) {
+                 return coscad_dop853(q, t, true, s);
+               }});
+  m.push_back({"coscad DOP853, no events", true, false, [](const Problem& q, Tolerance t, std::vector<double>& s) {
+                 return coscad_dop853(q, t, false, s);
+               }});
   m.push_back({"odeint dopri5, vector", false, false, [](const Problem& q, Tolerance t, std::vector<double>& s) {
                  return odeint_run<std::vector<double>>(q, t, OdeintStepper::kDopri5Dense, s);
                }});
@@ -431,6 +457,7 @@ std::vector<Method> all_methods(const Problem& p, SUNContext ctx) {
 
 int main(int argc, char** argv) {
   coscad::keep_freed_memory();
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // progress shows when the output is a file
   bool quick = false, sweep = false;
   int repeats = 21;
   for (int i = 1; i < argc; ++i) {
@@ -578,6 +605,17 @@ int main(int argc, char** argv) {
   std::printf("fastest peer at matched error: %s; coscad's fastest method with events: %s; final series of %d "
               "pairs between them\n",
               methods[best_peer].name.c_str(), methods[best_coscad].name.c_str(), repeats);
+  // What X is made of: right-hand sides, and time per right-hand side
+  // (stepper, dense output and events included).
+  const Run& rc = matched[best_coscad].trial.run;
+  const Run& rp = matched[best_peer].trial.run;
+  auto ns_per_rhs = [](const Timed& t, const Run& r) { return 1e9 * t.time_s / static_cast<double>(r.rhs_evaluations); };
+  std::printf("X is about %.2f fewer right-hand sides (%s against %s) x %.2f cost per right-hand side (%.0f ns against %.0f "
+              "ns, stepper included)\n",
+              static_cast<double>(rp.rhs_evaluations) / static_cast<double>(rc.rhs_evaluations),
+              format_count(rc.rhs_evaluations).c_str(), format_count(rp.rhs_evaluations).c_str(),
+              ns_per_rhs(timed[best_peer], rp) / ns_per_rhs(timed[best_coscad], rc),
+              ns_per_rhs(timed[best_coscad], rc), ns_per_rhs(timed[best_peer], rp));
   std::printf("speedup_vs_best_peer: %.3g\n", final_pairs.ratio);
   return 0;
 }
