@@ -39,7 +39,6 @@ std::shared_ptr<const CamProgram> shape_program(const Case& c, std::shared_ptr<c
     std::size_t last_move = spec.segments.size();
     for (std::size_t i = 0; i < spec.segments.size(); ++i) {
       SegmentSpec& s = spec.segments[i];
-      s.motion.clear();
       s.table.reset();
       s.table_file.clear();
       s.lift_m = ideal->segments()[i].travel_m;
