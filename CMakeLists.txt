@@ -56,6 +56,7 @@ add_library(coscad_reference
   reference/motion/modified_sine.cc
   reference/motion/polynomial.cc
   reference/cam_program.cc
+  reference/lift.cc
   reference/parameters.cc
   reference/kinematics.cc
   reference/cam_geometry.cc
@@ -88,7 +89,10 @@ target_link_libraries(coscad_solvers PRIVATE SUNDIALS::cvode SUNDIALS::nvecseria
 # engine/: cases (keys, TOML files), running a case, JSON and CSV views.
 add_library(coscad_engine
   engine/case_keys.cc
+  engine/case_values.cc
   engine/case_file.cc
+  engine/case_tree.cc
+  engine/setup.cc
   engine/run.cc
   engine/flights.cc
   engine/json_results.cc

@@ -112,7 +112,7 @@
 
 #include "engine/case.h"
 #include "engine/case_keys.h"
-#include "engine/lift_table_file.h"
+#include "engine/setup.h"
 #include "engine/process_memory.h"
 #include "reference/cam_follower_system.h"
 #include "solvers/dop853_integrator.h"
@@ -483,9 +483,8 @@ int main(int argc, char** argv) {
   coscad::Case c;
   coscad::apply_assignment(c, "solver.method=rk45");
   if (quick) coscad::apply_assignment(c, "cycles=1");
-  coscad::load_case_tables(c);
-  coscad::validate_case(c);
-  const CamFollowerSystem system(c.model);
+  const coscad::Setup setup = coscad::resolve(c);
+  const CamFollowerSystem& system = *setup.system;
   const double dt_out = c.solver.output_step_deg * std::numbers::pi / 180.0 / system.derived().omega_rad_per_s;
   const auto intervals = static_cast<std::size_t>(std::lround(360.0 / c.solver.output_step_deg)) *
                          static_cast<std::size_t>(c.cycles);

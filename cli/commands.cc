@@ -73,7 +73,7 @@ void print_program_reports(const std::vector<TableFitSummary>& fits, const std::
 // lift-off on the return at cam 242.04 deg (drive 242.11 deg), ...".
 std::string flight_text(const SimulationResult& r, std::size_t index) {
   const Flight& f = r.flights[index];
-  const auto& segments = r.resolved.model.program.segments;
+  const auto& segments = r.program->segments();
   std::string s = fmt::format("flight {}: lift-off on the {} at cam {:.2f} deg (drive {:.2f} deg)", index + 1,
                               segment_kind_name(segments[f.lift_off_segment].kind), f.lift_off_cam_angle_deg,
                               f.lift_off_drive_angle_deg);
@@ -174,9 +174,10 @@ int run_theory(const CommonOptions& o) {
 
 int run_simulate(const CommonOptions& o) {
   const Case c = load_case(o);
-  const std::string warning = rk4_stability_warning(c);
+  const Setup setup = resolve(c);
+  const std::string warning = rk4_stability_warning(setup);
   if (!warning.empty()) fmt::print(stderr, "coscad: warning: {}\n", warning);
-  const SimulationResult r = simulate_case(c);
+  const SimulationResult r = simulate(setup);
   for (const std::string& w : r.warnings) fmt::print(stderr, "coscad: warning: {}\n", w);
   nlohmann::json j = simulation_to_json(r, !o.no_timing);
   if (o.repeat > 1) {
@@ -231,20 +232,24 @@ int run_montecarlo_command(const MonteCarloCliOptions& o) {
 
 int run_lift_error(const LiftErrorCliOptions& o) {
   const Case base = load_case(o.common);
-  if (base.lift_error.mode != "simulated" && base.lift_error.mode != "inspection_sampled") {
-    throw_input_error("lift_error.mode", "simulated or inspection_sampled for lift-error", "'" + base.lift_error.mode + "'");
+  if (base.lift_error.mode != LiftErrorMode::simulated && base.lift_error.mode != LiftErrorMode::inspection_sampled) {
+    throw_input_error("lift_error.mode", "simulated or inspection_sampled for lift-error",
+                      "'" + to_string(base.lift_error.mode) + "'");
   }
+  const Setup setup = resolve(base);
   std::vector<DiscreteLiftError> columns;
   for (std::size_t i = 0; i < o.realisations; ++i) {
     Case c = base;
     // One realisation keeps the case's own seed; several derive theirs as
     // montecarlo does.
     if (o.realisations > 1) c.lift_error.spec.seed = realisation_seed(base.lift_error.spec.seed, i);
-    columns.push_back(build_excitation(c).knots);
+    columns.push_back(c.lift_error.spec.seed == setup.resolved.lift_error.spec.seed
+                          ? setup.excitation.knots
+                          : with_lift_error_seed(setup, c.lift_error.spec.seed).excitation.knots);
   }
   const nlohmann::json cj = case_to_json(base);
   std::string out = "# Lift-error realisations written by coscad lift-error " COSCAD_VERSION "\n";
-  out += "# mode " + base.lift_error.mode + ", seed " + std::to_string(base.lift_error.spec.seed) + ", " +
+  out += "# mode " + to_string(base.lift_error.mode) + ", seed " + std::to_string(base.lift_error.spec.seed) + ", " +
          std::to_string(o.realisations) + " realisation(s); case lift_error = " + cj["lift_error"].dump() + "\n";
   out += "# program motion " + base.model.program.motion + "; columns: cam angle (deg), lift error (m) per realisation\n";
   out += "cam_angle_deg";
@@ -261,7 +266,7 @@ int run_lift_error(const LiftErrorCliOptions& o) {
 
 int run_study_command(const StudyCliOptions& o) {
   const Case c = load_case(o.common);
-  require_cuttable_cam(c, build_excitation(c));  // the studies' own runs need a cam that can be cut
+  require_cuttable(resolve(c));  // the studies' own runs need a cam that can be cut
   const nlohmann::json j = run_study(o.name, c, o.samples);
   if (!o.common.json.empty()) write_output(o.common.json, j.dump(2) + "\n");
   if (o.common.json != "-") fmt::print("{}\n", j.dump(2));
@@ -352,13 +357,14 @@ int run_profile(const ProfileCliOptions& o) {
     throw_input_error("--roller-at", "a cam angle in [0, 360) deg", format_number(o.roller_at_deg));
   }
   const Case c = load_case(o.common);
-  const Excitation excitation = build_excitation(c);
-  const CamProgram program(c.model.program);
+  const Setup setup = resolve(c);
+  const Excitation& excitation = setup.excitation;
+  const CamProgram& program = *setup.program;
   const CamGeometry g = make_cam_geometry(c.model.cam);
-  const LiftProfile& lift = excitation.lift ? *excitation.lift : static_cast<const LiftProfile&>(program);
+  const LiftProfile& lift = setup.machined_lift();
   const std::vector<ProfileRow> rows = cam_profile(g, lift, program, o.step_deg);
   std::string csv = "# Cam profile written by coscad profile " COSCAD_VERSION "\n";
-  csv += std::string("# ") + (excitation.lift ? "machined lift (lift_error.mode " + c.lift_error.mode + ")" : "ideal program") +
+  csv += std::string("# ") + (excitation.lift ? "machined lift (lift_error.mode " + to_string(c.lift_error.mode) + ")" : "ideal program") +
          "; cam-fixed frame, origin on the cam axis, metres; the cam turns counter-clockwise (the pitch point runs "
          "clockwise in this frame as the cam angle grows); follower offset e = " + format_number(g.offset_m) +
          " m to +x; radii of curvature signed, positive convex\n";

@@ -4,67 +4,49 @@
 
 #include "engine/case_file.h"
 #include "engine/case_keys.h"
+#include "engine/case_tree.h"
 #include "engine/json_results.h"
 #include "reference/input_error.h"
 
 namespace coscad {
 namespace {
 
-CaseValue to_value(const nlohmann::json& v, const std::string& at) {
-  if (v.is_boolean()) return v.get<bool>();
-  if (v.is_number()) return v.get<double>();
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_array()) {
-    std::vector<double> values;
+// The object as a case tree (case_tree.h), every node placed at `source`
+// (an object has no lines): numbers, booleans, texts and arrays of numbers
+// are values, objects tables, other arrays lists.
+CaseNode to_node(const nlohmann::json& v, const std::string& source) {
+  CaseNode n;
+  n.where = source;
+  if (v.is_boolean()) n.kind = CaseNode::Kind::value, n.value = v.get<bool>();
+  else if (v.is_number()) n.kind = CaseNode::Kind::value, n.value = v.get<double>();
+  else if (v.is_string()) n.kind = CaseNode::Kind::value, n.value = v.get<std::string>();
+  else if (v.is_object()) {
+    n.kind = CaseNode::Kind::table;
+    for (auto it = v.begin(); it != v.end(); ++it) n.entries.emplace_back(it.key(), to_node(*it, source));
+  } else if (v.is_array()) {
+    std::vector<double> numbers;
+    bool all_numbers = true;
     for (const nlohmann::json& e : v) {
-      if (!e.is_number() || e.is_boolean()) {
-        throw_input_error(at, "an array of numbers", "an array with a non-numeric element");
-      }
-      values.push_back(e.get<double>());
+      if (e.is_number() && !e.is_boolean()) numbers.push_back(e.get<double>());
+      else all_numbers = false;
     }
-    return values;
-  }
-  throw_input_error(at, "a number, boolean, text or array of numbers", v.is_null() ? "null" : "an object");
-}
-
-void apply_segments(Case& c, const nlohmann::json& array, const std::string& source) {
-  if (!array.is_array()) throw_input_error(source + ": program.segment", "a list of segment objects", array.dump());
-  c.model.program.segments.clear();
-  std::size_t index = 0;
-  for (const nlohmann::json& seg : array) {
-    const std::string at = source + ": program.segment[" + std::to_string(index + 1) + "]";
-    if (!seg.is_object()) throw_input_error(at, "a segment object", seg.dump());
-    for (auto it = seg.begin(); it != seg.end(); ++it) {
-      apply_segment_value(c, index, it.key(), to_value(*it, source + ": program.segment." + it.key()), source);
-    }
-    if (index == c.model.program.segments.size()) throw_input_error(at, "kind and end_deg", "an empty object");
-    ++index;
-  }
-}
-
-void apply_object(Case& c, const nlohmann::json& object, const std::string& prefix, const std::string& source) {
-  for (auto it = object.begin(); it != object.end(); ++it) {
-    const std::string key = prefix + it.key();
-    if (key == "program.segment") {
-      apply_segments(c, *it, source);
-    } else if (it->is_object()) {
-      if (!is_case_table(key)) {
-        throw_input_error(source + ": " + key,
-                          "a known table: cam, camshaft, follower, spring, program, lift_error, solver",
-                          "an unknown table");
-      }
-      apply_object(c, *it, key + ".", source);
+    if (all_numbers) {
+      n.kind = CaseNode::Kind::value, n.value = numbers;
     } else {
-      apply_case_value(c, key, to_value(*it, source + ": " + key), source);
+      n.kind = CaseNode::Kind::list;
+      for (const nlohmann::json& e : v) n.items.push_back(to_node(e, source));
     }
+  } else {
+    n.what = v.is_null() ? "null" : "a value of another type";
   }
+  return n;
 }
 
 }  // namespace
 
 void apply_case_json(Case& c, const nlohmann::json& object, const std::string& source) {
   if (!object.is_object()) throw_input_error(source, "an object of case keys", object.dump());
-  apply_object(c, object, "", source);
+  apply_case_tree(c, to_node(object, source), "");
 }
 
 Case case_from_inputs(const std::string& toml_path, const nlohmann::json& object,

@@ -9,16 +9,24 @@
 
 #include "reference/lift_error.h"
 #include "reference/parameters.h"
+#include "solvers/cvode_method.h"
 
 namespace coscad {
 
+// The closed choices of a case. Their names (the case keys' values) are
+// parsed and printed only by the key registry (engine/case_keys.h:
+// parse_solver_method, to_string, ...).
+enum class SolverMethod { rk4, rk45, dop853, cvode };
+enum class LiftErrorMode { none, simulated, inspection, inspection_sampled };
+enum class Analysis { dynamic, kinematic };
+
 struct SolverSettings {
-  std::string method = "rk4";  // rk4 (the thesis's), rk45, dop853 or cvode
+  SolverMethod method = SolverMethod::rk4;  // RK4 is the thesis's (section 5.2)
   double step_deg = 0.1;       // RK4 step; section 5.2: 0.1 degree of cam angle
   double output_step_deg = 0.1;  // the output grid every solver reports on
   double rtol = 1e-8;          // rk45, dop853, cvode
   double atol = 1e-12;         // rk45, dop853, cvode; every state (rad, m, rad/s, m/s)
-  std::string cvode_method = "bdf";  // bdf or adams
+  CvodeMethod cvode_method = CvodeMethod::bdf;
   // rk45's step-size controller: Lund stabilisation beta of the PI form
   // (solvers/rk45_integrator.h); 0.04 is DOPRI5's, 0 the plain I controller
   // of scipy's solve_ivp and MATLAB's ode45.
@@ -29,7 +37,7 @@ struct SolverSettings {
 // (a measured table), or inspection_sampled (a realisation drawn from the
 // mean and variance of several measured ones, 4.21-4.22).
 struct LiftErrorCase {
-  std::string mode = "none";
+  LiftErrorMode mode = LiftErrorMode::none;
   LiftErrorSpec spec;               // basic data of section 5.4
   std::optional<double> smoothing;  // SM; unset: 35 simulated, 0 inspection
   std::string file;                 // inspection CSV
@@ -43,11 +51,16 @@ struct LiftErrorCase {
 struct Case {
   CamFollowerParameters model = thesis_basic_parameters();
   int cycles = 3;  // Tables 6.2 onwards report the third cycle
-  // "dynamic": the 7-DOF model; "kinematic": a perfectly rigid system, the
+  // dynamic: the 7-DOF model; kinematic: a perfectly rigid system, the
   // tolerance effects alone (Table 6.5).
-  std::string analysis = "dynamic";
+  Analysis analysis = Analysis::dynamic;
   LiftErrorCase lift_error;
   SolverSettings solver;
+  // Set when a case file, --set or a JSON object gives program segments
+  // (the default's D-R-D-R-D are the thesis's, not a table's): a whole-cam
+  // table without them finds its own from the fitted lift; with them, an
+  // empty list is refused.
+  bool program_segments_given = false;
 };
 
 // SM in effect for the case's lift-error mode.

@@ -15,7 +15,10 @@ namespace coscad {
 // type or a value out of range.
 void load_case_file(Case& c, const std::string& path);
 
-// The same from text already in memory (`source` names it in messages).
-void load_case_text(Case& c, const std::string& text, const std::string& source);
+// The same from text already in memory (`source` names it in messages;
+// relative paths in it are taken from `base_dir`, empty: the working
+// directory).
+void load_case_text(Case& c, const std::string& text, const std::string& source,
+                    const std::string& base_dir = "");
 
 }  // namespace coscad

@@ -7,18 +7,15 @@
 #include <numbers>
 #include <optional>
 
+#include "engine/case_values.h"
 #include "reference/input_error.h"
 #include "reference/motion/motion_law.h"
 
 namespace coscad {
 namespace {
 
-enum class Type { number, integer, boolean, text, number_list };
+using namespace key_values;
 
-struct Range {
-  double lo, hi;
-  bool lo_open, hi_open;
-};
 
 struct KeyDef {
   std::string key;
@@ -30,87 +27,6 @@ struct KeyDef {
   std::function<void(Case&, const CaseValue&)> set;
   std::function<CaseValue(const Case&)> get;
 };
-
-std::string describe(Type type, const std::string& unit, const Range& r,
-                     const std::vector<std::string>& choices) {
-  switch (type) {
-    case Type::number:
-    case Type::integer: {
-      std::string s = type == Type::number ? "a number in " : "an integer in ";
-      s += (r.lo_open ? "(" : "[") + format_number(r.lo) + ", " + format_number(r.hi) +
-           (r.hi_open ? ")" : "]");
-      if (!unit.empty()) s += " " + unit;
-      return s;
-    }
-    case Type::boolean: return "true or false";
-    case Type::text: {
-      if (choices.empty()) return "a text (" + unit + ")";
-      std::string s = "one of";
-      for (const std::string& c : choices) s += " " + c;
-      return s;
-    }
-    case Type::number_list: return "an array of finite numbers" + (unit.empty() ? "" : " " + unit);
-  }
-  return "";
-}
-
-std::string show(const CaseValue& v) {
-  struct Visitor {
-    std::string operator()(double d) const { return format_number(d); }
-    std::string operator()(bool b) const { return b ? "true" : "false"; }
-    std::string operator()(const std::string& s) const { return "'" + s + "'"; }
-    std::string operator()(const std::vector<double>& l) const {
-      std::string s = "[";
-      for (std::size_t i = 0; i < l.size(); ++i) s += (i ? ", " : "") + format_number(l[i]);
-      return s + "]";
-    }
-  };
-  return std::visit(Visitor{}, v);
-}
-
-std::string type_name(const CaseValue& v) {
-  switch (v.index()) {
-    case 0: return "the number ";
-    case 1: return "the boolean ";
-    case 2: return "the text ";
-    default: return "the array ";
-  }
-}
-
-// Checks `value` against the definition and returns it converted.
-CaseValue checked(const std::string& where, Type type, const std::string& unit, const Range& r,
-                  const std::vector<std::string>& choices, const CaseValue& value) {
-  const std::string expected = describe(type, unit, r, choices);
-  auto fail = [&](const std::string& got) { throw_input_error(where, expected, got); };
-  switch (type) {
-    case Type::number:
-    case Type::integer: {
-      if (!std::holds_alternative<double>(value)) fail(type_name(value) + show(value));
-      const double x = std::get<double>(value);
-      const bool in = std::isfinite(x) && (r.lo_open ? x > r.lo : x >= r.lo) &&
-                      (r.hi_open ? x < r.hi : x <= r.hi);
-      if (!in || (type == Type::integer && x != std::floor(x))) fail(format_number(x));
-      return x;
-    }
-    case Type::boolean:
-      if (!std::holds_alternative<bool>(value)) fail(type_name(value) + show(value));
-      return value;
-    case Type::text: {
-      if (!std::holds_alternative<std::string>(value)) fail(type_name(value) + show(value));
-      const std::string& s = std::get<std::string>(value);
-      if (!choices.empty() && std::find(choices.begin(), choices.end(), s) == choices.end()) fail(show(value));
-      return value;
-    }
-    case Type::number_list: {
-      if (!std::holds_alternative<std::vector<double>>(value)) fail(type_name(value) + show(value));
-      for (double x : std::get<std::vector<double>>(value)) {
-        if (!std::isfinite(x)) fail(show(value));
-      }
-      return value;
-    }
-  }
-  return value;
-}
 
 using Ref = std::function<double&(Case&)>;
 
@@ -143,6 +59,14 @@ KeyDef optional_number(std::string key, std::string unit, Range range, std::stri
     const std::optional<double>& o = ref(const_cast<Case&>(c));
     return o ? CaseValue(*o) : CaseValue(unset);
   };
+  return d;
+}
+
+template <class E>
+KeyDef choice(std::string key, const NameTable<E>& names, std::string symbol, std::function<E&(Case&)> ref) {
+  KeyDef d{key, Type::text, "", {}, names_of(names), std::move(symbol), {}, {}};
+  d.set = [ref, &names, key](Case& c, const CaseValue& v) { ref(c) = value_of(names, key, std::get<std::string>(v)); };
+  d.get = [ref, &names](const Case& c) -> CaseValue { return name_of(names, ref(const_cast<Case&>(c))); };
   return d;
 }
 
@@ -270,32 +194,11 @@ const std::vector<KeyDef>& registry() {
     k.push_back(number("spring.irs0_lumped_mass_fraction", "(dimensionless)", non_negative(1.0),
                        "share of M_rs on the follower when spring.surge = false",
                        [](Case& c) -> double& { return c.model.spring.irs0_lumped_mass_fraction; }));
-    {
-      KeyDef d{"spring.damping_split", Type::text, "", {}, {"stiffness_proportional", "uniform"}, "", {}, {}};
-      d.set = [](Case& c, const CaseValue& v) {
-        c.model.spring.damping_split = std::get<std::string>(v) == "uniform"
-                                           ? SpringDampingSplit::uniform
-                                           : SpringDampingSplit::stiffness_proportional;
-      };
-      d.get = [](const Case& c) -> CaseValue {
-        return std::string(c.model.spring.damping_split == SpringDampingSplit::uniform
-                               ? "uniform" : "stiffness_proportional");
-      };
-      k.push_back(d);
-    }
-    {
-      KeyDef d{"analysis", Type::text, "", {}, {"dynamic", "kinematic"}, "", {}, {}};
-      d.set = [](Case& c, const CaseValue& v) { c.analysis = std::get<std::string>(v); };
-      d.get = [](const Case& c) -> CaseValue { return c.analysis; };
-      k.push_back(d);
-    }
-    {
-      KeyDef d{"lift_error.mode", Type::text, "", {}, {"none", "simulated", "inspection", "inspection_sampled"},
-               "", {}, {}};
-      d.set = [](Case& c, const CaseValue& v) { c.lift_error.mode = std::get<std::string>(v); };
-      d.get = [](const Case& c) -> CaseValue { return c.lift_error.mode; };
-      k.push_back(d);
-    }
+    k.push_back(choice<SpringDampingSplit>("spring.damping_split", damping_split_names(), "",
+                                           [](Case& c) -> SpringDampingSplit& { return c.model.spring.damping_split; }));
+    k.push_back(choice<Analysis>("analysis", analysis_names(), "", [](Case& c) -> Analysis& { return c.analysis; }));
+    k.push_back(choice<LiftErrorMode>("lift_error.mode", lift_error_mode_names(), "",
+                                      [](Case& c) -> LiftErrorMode& { return c.lift_error.mode; }));
     k.push_back(number("lift_error.size_tolerance_m", "m", non_negative(0.01), "size tolerance",
                        [](Case& c) -> double& { return c.lift_error.spec.size_tolerance_m; }));
     k.push_back(number("lift_error.waviness_sd_m", "m", positive(0.001), "waviness SD, rise and return",
@@ -319,18 +222,8 @@ const std::vector<KeyDef>& registry() {
       d.get = [](const Case& c) -> CaseValue { return static_cast<double>(c.lift_error.spec.seed); };
       k.push_back(d);
     }
-    {
-      KeyDef d{"lift_error.generator", Type::text, "", {}, {"mt19937_64", "twelve_uniform"}, "RANDU + (A.9)", {}, {}};
-      d.set = [](Case& c, const CaseValue& v) {
-        c.lift_error.spec.generator = std::get<std::string>(v) == "twelve_uniform" ? NormalGenerator::twelve_uniform
-                                                                                   : NormalGenerator::mt19937_64;
-      };
-      d.get = [](const Case& c) -> CaseValue {
-        return std::string(c.lift_error.spec.generator == NormalGenerator::twelve_uniform ? "twelve_uniform"
-                                                                                           : "mt19937_64");
-      };
-      k.push_back(d);
-    }
+    k.push_back(choice<NormalGenerator>("lift_error.generator", generator_names(), "RANDU + (A.9)",
+                                        [](Case& c) -> NormalGenerator& { return c.lift_error.spec.generator; }));
     {
       KeyDef d{"lift_error.file", Type::text, "path of an inspection CSV; relative to the case file", {}, {}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) { c.lift_error.file = std::get<std::string>(v); };
@@ -350,12 +243,8 @@ const std::vector<KeyDef>& registry() {
       d.get = [](const Case& c) -> CaseValue { return c.lift_error.reference_motion; };
       k.push_back(d);
     }
-    {
-      KeyDef d{"solver.method", Type::text, "", {}, {"rk4", "rk45", "cvode", "dop853"}, "", {}, {}};
-      d.set = [](Case& c, const CaseValue& v) { c.solver.method = std::get<std::string>(v); };
-      d.get = [](const Case& c) -> CaseValue { return c.solver.method; };
-      k.push_back(d);
-    }
+    k.push_back(choice<SolverMethod>("solver.method", solver_method_names(), "",
+                                     [](Case& c) -> SolverMethod& { return c.solver.method; }));
     k.push_back(number("solver.step_deg", "deg", positive(10.0), "RK4 step",
                        [](Case& c) -> double& { return c.solver.step_deg; }));
     k.push_back(number("solver.output_step_deg", "deg", positive(10.0), "output grid",
@@ -367,12 +256,8 @@ const std::vector<KeyDef>& registry() {
     k.push_back(number("solver.rk45_beta", "(dimensionless; rk45 step-size controller: 0.04 DOPRI5's PI, 0 the I controller of scipy and ode45)",
                        {0.0, 0.2, false, false}, "",
                        [](Case& c) -> double& { return c.solver.rk45_beta; }));
-    {
-      KeyDef d{"solver.cvode_method", Type::text, "", {}, {"bdf", "adams"}, "", {}, {}};
-      d.set = [](Case& c, const CaseValue& v) { c.solver.cvode_method = std::get<std::string>(v); };
-      d.get = [](const Case& c) -> CaseValue { return c.solver.cvode_method; };
-      k.push_back(d);
-    }
+    k.push_back(choice<CvodeMethod>("solver.cvode_method", cvode_method_names(), "",
+                                    [](Case& c) -> CvodeMethod& { return c.solver.cvode_method; }));
     return k;
   }();
   return keys;
@@ -383,21 +268,6 @@ const KeyDef* find_key(const std::string& key) {
     if (d.key == key) return &d;
   }
   return nullptr;
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] != b[j - 1])});
-      diag = up;
-    }
-  }
-  return row[b.size()];
 }
 
 [[noreturn]] void unknown_key(const std::string& source, const std::string& key) {
@@ -419,66 +289,48 @@ struct SegmentField {
   Range range;
   std::vector<std::string> choices;
   std::string default_value;
+  std::function<void(SegmentSpec&, const CaseValue&)> set;
+  // The value a segment holds, or none where it takes the program's (an
+  // unset field has nothing to check).
+  std::function<std::optional<CaseValue>(const SegmentSpec&)> get;
 };
 
 const std::vector<SegmentField>& segment_fields() {
+  using V = std::optional<CaseValue>;
   static const std::vector<SegmentField> f = {
-      {"kind", Type::text, "", {}, {"dwell", "rise", "return"}, "none (required)"},
-      {"end_deg", Type::number, "deg", {0.0, 360.0, true, false}, {}, "none (required)"},
-      {"motion", Type::text, "", {}, motion_choices(false), "program.motion"},
-      {"lift_m", Type::number, "m", positive(1.0), {}, "program.lift_m"},
+      {"kind", Type::text, "", {}, names_of(segment_kind_names()), "none (required)",
+       [](SegmentSpec& s, const CaseValue& v) {
+         s.kind = value_of(segment_kind_names(), "program.segment.kind", std::get<std::string>(v));
+       },
+       [](const SegmentSpec& s) -> V { return CaseValue(name_of(segment_kind_names(), s.kind)); }},
+      {"end_deg", Type::number, "deg", {0.0, 360.0, true, false}, {}, "none (required)",
+       [](SegmentSpec& s, const CaseValue& v) { s.end_deg = std::get<double>(v); },
+       [](const SegmentSpec& s) -> V { return CaseValue(s.end_deg); }},
+      {"motion", Type::text, "", {}, motion_choices(false), "program.motion",
+       [](SegmentSpec& s, const CaseValue& v) { s.motion = std::get<std::string>(v); },
+       [](const SegmentSpec& s) -> V { return s.motion.empty() ? V() : V(CaseValue(s.motion)); }},
+      {"lift_m", Type::number, "m", positive(1.0), {}, "program.lift_m",
+       [](SegmentSpec& s, const CaseValue& v) { s.lift_m = std::get<double>(v); },
+       [](const SegmentSpec& s) -> V { return s.lift_m == 0.0 ? V() : V(CaseValue(s.lift_m)); }},
       {"polynomial_coefficients", Type::number_list, "(c0, c1, ... of this segment's user_polynomial)", {}, {},
-       "program.polynomial_coefficients"},
+       "program.polynomial_coefficients",
+       [](SegmentSpec& s, const CaseValue& v) { s.polynomial_coefficients = std::get<std::vector<double>>(v); },
+       [](const SegmentSpec& s) -> V { return CaseValue(s.polynomial_coefficients); }},
       {"table_file", Type::text, "path of this segment's lift table CSV, motion = table; relative to the case file", {}, {},
-       "none"},
-      {"table_smoothing", Type::number, "(dimensionless)", {0.0, 1e9, false, false}, {}, "program.table_smoothing"},
-      {"work_load_N", Type::number, "N (positive opposes the lift)", {-1e6, 1e6, false, false}, {}, "follower.work_load_N"},
+       "none",
+       [](SegmentSpec& s, const CaseValue& v) {
+         s.table_file = std::get<std::string>(v);
+         s.table.reset();
+       },
+       [](const SegmentSpec& s) -> V { return CaseValue(s.table_file); }},
+      {"table_smoothing", Type::number, "(dimensionless)", {0.0, 1e9, false, false}, {}, "program.table_smoothing",
+       [](SegmentSpec& s, const CaseValue& v) { s.table_smoothing = std::get<double>(v); },
+       [](const SegmentSpec& s) -> V { return s.table_smoothing ? V(CaseValue(*s.table_smoothing)) : V(); }},
+      {"work_load_N", Type::number, "N (positive opposes the lift)", {-1e6, 1e6, false, false}, {}, "follower.work_load_N",
+       [](SegmentSpec& s, const CaseValue& v) { s.work_load_N = std::get<double>(v); },
+       [](const SegmentSpec& s) -> V { return s.work_load_N ? V(CaseValue(*s.work_load_N)) : V(); }},
   };
   return f;
-}
-
-std::optional<double> parse_number(std::string_view text) {
-  double x = 0.0;
-  const char* end = text.data() + text.size();
-  auto [ptr, ec] = std::from_chars(text.data(), end, x);
-  if (ec != std::errc() || ptr != end || text.empty()) return std::nullopt;
-  return x;
-}
-
-CaseValue parse_raw(Type type, const std::string& raw) {
-  switch (type) {
-    case Type::number:
-    case Type::integer: {
-      if (auto x = parse_number(raw)) return *x;
-      return raw;  // reported as "the text '...'" by the type check
-    }
-    case Type::boolean:
-      if (raw == "true") return true;
-      if (raw == "false") return false;
-      return raw;
-    case Type::text: return raw;
-    case Type::number_list: {
-      // 0,0,10 or the TOML array [0, 0, 10] (spaces allowed around numbers).
-      std::string text = raw;
-      const auto b = text.find_first_not_of(" \t");
-      const auto e = text.find_last_not_of(" \t");
-      if (b != std::string::npos && text[b] == '[' && text[e] == ']') text = text.substr(b + 1, e - b - 1);
-      std::vector<double> values;
-      std::size_t start = 0;
-      while (start <= text.size()) {
-        const std::size_t comma = std::min(text.find(',', start), text.size());
-        std::string_view item = std::string_view(text).substr(start, comma - start);
-        while (!item.empty() && (item.front() == ' ' || item.front() == '\t')) item.remove_prefix(1);
-        while (!item.empty() && (item.back() == ' ' || item.back() == '\t')) item.remove_suffix(1);
-        auto x = parse_number(item);
-        if (!x) return raw;
-        values.push_back(*x);
-        start = comma + 1;
-      }
-      return values;
-    }
-  }
-  return raw;
 }
 
 }  // namespace
@@ -508,6 +360,11 @@ std::vector<CaseKeyInfo> case_key_info() {
     v.push_back({d.key, describe(d.type, d.unit, d.range, d.choices), d.symbol, default_text(d)});
   }
   return v;
+}
+
+bool is_path_key(const std::string& key) {
+  return key == "program.table_file" || key == "follower.work_load_file" || key == "lift_error.file" ||
+         key == "program.segment.table_file";
 }
 
 bool is_integer_key(const std::string& key) {
@@ -549,27 +406,8 @@ void apply_segment_value(Case& c, std::size_t index, const std::string& field,
   }
   const CaseValue v = checked(where, f->type, f->unit, f->range, f->choices, value);
   if (index == segments.size()) segments.emplace_back();
-  c.model.program.segments_given = true;
-  SegmentSpec& s = segments[index];
-  if (field == "kind") {
-    const std::string& k = std::get<std::string>(v);
-    s.kind = k == "dwell" ? SegmentKind::dwell : k == "rise" ? SegmentKind::rise : SegmentKind::fall;
-  } else if (field == "end_deg") {
-    s.end_deg = std::get<double>(v);
-  } else if (field == "motion") {
-    s.motion = std::get<std::string>(v);
-  } else if (field == "polynomial_coefficients") {
-    s.polynomial_coefficients = std::get<std::vector<double>>(v);
-  } else if (field == "table_file") {
-    s.table_file = std::get<std::string>(v);
-    s.table.reset();
-  } else if (field == "table_smoothing") {
-    s.table_smoothing = std::get<double>(v);
-  } else if (field == "work_load_N") {
-    s.work_load_N = std::get<double>(v);
-  } else {
-    s.lift_m = std::get<double>(v);
-  }
+  c.program_segments_given = true;
+  f->set(segments[index], v);
 }
 
 void apply_assignment(Case& c, std::string_view assignment) {
@@ -602,7 +440,48 @@ void apply_assignment(Case& c, std::string_view assignment) {
 
 double effective_smoothing(const LiftErrorCase& e) {
   if (e.smoothing) return *e.smoothing;
-  return e.mode == "simulated" ? 35.0 : 0.0;  // section 5.4; section 5.3 (a)
+  return e.mode == LiftErrorMode::simulated ? 35.0 : 0.0;  // section 5.4; section 5.3 (a)
+}
+
+SolverMethod parse_solver_method(std::string_view name) { return value_of(solver_method_names(), "solver.method", name); }
+CvodeMethod parse_cvode_method(std::string_view name) {
+  return value_of(cvode_method_names(), "solver.cvode_method", name);
+}
+LiftErrorMode parse_lift_error_mode(std::string_view name) {
+  return value_of(lift_error_mode_names(), "lift_error.mode", name);
+}
+Analysis parse_analysis(std::string_view name) { return value_of(analysis_names(), "analysis", name); }
+SegmentKind parse_segment_kind(std::string_view name) {
+  return value_of(segment_kind_names(), "program.segment.kind", name);
+}
+std::string to_string(SolverMethod m) { return name_of(solver_method_names(), m); }
+std::string to_string(CvodeMethod m) { return name_of(cvode_method_names(), m); }
+std::string to_string(LiftErrorMode m) { return name_of(lift_error_mode_names(), m); }
+std::string to_string(Analysis a) { return name_of(analysis_names(), a); }
+
+double solver_rtol_min(SolverMethod m) {
+  // The explicit Runge-Kutta drivers refuse rtol under 100 machine epsilons
+  // (Hairer's DOPRI5 and DOP853 codes do the same): below it the error
+  // estimate is rounding. CVODE takes any positive rtol.
+  return m == SolverMethod::rk45 || m == SolverMethod::dop853 ? kExplicitRkRtolMin : 0.0;
+}
+
+void check_case(const Case& c) {
+  // Every key as a case file would give it: the same ranges and messages.
+  for (const KeyDef& d : registry()) {
+    const CaseValue value = d.get(c);
+    if (std::holds_alternative<std::string>(value) && d.type != Type::text) continue;  // an unset optional number
+    checked(d.key, d.type, d.unit, d.range, d.choices, value);
+  }
+  const auto& segments = c.model.program.segments;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    for (const SegmentField& f : segment_fields()) {
+      if (const auto v = f.get(segments[i])) {
+        checked("program.segment[" + std::to_string(i + 1) + "]." + f.name, f.type, f.unit, f.range, f.choices, *v);
+      }
+    }
+  }
+  validate_case(c);
 }
 
 void validate_case(const Case& c) {
@@ -611,17 +490,30 @@ void validate_case(const Case& c) {
     throw_input_error("solver.output_step_deg", "a step in (0, 10] deg that divides 360 deg",
                       format_number(c.solver.output_step_deg));
   }
-  if (c.lift_error.mode == "simulated") {
+  const ProgramSpec& p = c.model.program;
+  if (p.segments.empty() && (c.program_segments_given || p.motion != "table")) {
+    throw_input_error("program.segment", "at least one segment covering 0-360 deg", "none");
+  }
+  const double rtol_min = solver_rtol_min(c.solver.method);
+  if (c.solver.rtol < rtol_min) {
+    throw_input_error("solver.rtol",
+                      "a number in [" + format_number(rtol_min) + ", 0.1) for solver.method = " +
+                          to_string(c.solver.method) + " (100 machine epsilons, the least it accepts)",
+                      format_number(c.solver.rtol));
+  }
+  if (c.lift_error.mode == LiftErrorMode::simulated) {
     const double n = 360.0 / c.lift_error.spec.interval_deg;
     if (std::abs(n - std::round(n)) > 1e-9 * n || n < 4) {
       throw_input_error("lift_error.interval_deg", "an interval in (0, 30] deg that divides 360 deg",
                         format_number(c.lift_error.spec.interval_deg));
     }
   }
-  if ((c.lift_error.mode == "inspection" || c.lift_error.mode == "inspection_sampled") && c.lift_error.file.empty()) {
-    throw_input_error("lift_error.file", "the path of an inspection CSV for mode " + c.lift_error.mode, "none");
+  if ((c.lift_error.mode == LiftErrorMode::inspection || c.lift_error.mode == LiftErrorMode::inspection_sampled) &&
+      c.lift_error.file.empty()) {
+    throw_input_error("lift_error.file", "the path of an inspection CSV for mode " + to_string(c.lift_error.mode),
+                      "none");
   }
-  if (c.solver.method == "rk4") {
+  if (c.solver.method == SolverMethod::rk4) {
     const double per_cycle = 360.0 / c.solver.step_deg;
     if (std::abs(per_cycle - std::round(per_cycle)) > 1e-9 * per_cycle) {
       throw_input_error("solver.step_deg", "a step in (0, 10] deg that divides 360 deg",

@@ -4,6 +4,7 @@
 //   "<source>: <key>: expected <range and unit>, got <value>".
 #pragma once
 
+#include <limits>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -46,8 +47,37 @@ void apply_assignment(Case& c, std::string_view assignment);
 // of that name may hold keys.
 bool is_case_table(const std::string& prefix);
 
-// Checks that need several keys (grid of the reported cycle); throws InputError.
+// Checks that need several keys (grid of the reported cycle, a program with
+// segments, the solver's tolerance range); throws InputError.
 void validate_case(const Case& c);
+
+// Every key of a case (however it was filled: a file, --set, JSON, or C++)
+// against the registry's ranges and choices, every segment's fields, then
+// validate_case. The message is the one apply_case_value gives for the same
+// value, without the source prefix: "<key>: expected <range>, got <value>".
+void check_case(const Case& c);
+
+// The closed choices by name, as case files spell them; an unknown name
+// throws InputError ("solver.method: expected one of rk4 rk45 cvode dop853,
+// got 'rk5'").
+SolverMethod parse_solver_method(std::string_view name);
+CvodeMethod parse_cvode_method(std::string_view name);
+LiftErrorMode parse_lift_error_mode(std::string_view name);
+Analysis parse_analysis(std::string_view name);
+SegmentKind parse_segment_kind(std::string_view name);
+std::string to_string(SolverMethod m);
+std::string to_string(CvodeMethod m);
+std::string to_string(LiftErrorMode m);
+std::string to_string(Analysis a);
+
+// The least relative tolerance a solver accepts (0: any positive one).
+inline constexpr double kExplicitRkRtolMin = 100.0 * std::numeric_limits<double>::epsilon();
+double solver_rtol_min(SolverMethod m);
+
+// True for the keys whose values are paths of files (lift and work-load
+// tables, inspection data; segment fields as "program.segment.table_file"):
+// relative to the case file that gives them, or to the working directory.
+bool is_path_key(const std::string& key);
 
 // True for the keys whose values are integers (cycles, seeds, columns): the
 // JSON echo writes them as integers.

@@ -29,7 +29,7 @@ void put(nlohmann::json& j, const char* name, const std::optional<T>& v) {
 // re-contact in the reported cycle has only its lift-off.
 nlohmann::json flights_to_json(const SimulationResult& r) {
   nlohmann::json out = nlohmann::json::array();
-  const auto& segments = r.resolved.model.program.segments;
+  const auto& segments = r.program->segments();
   for (const Flight& f : r.flights) {
     nlohmann::json j{{"lift_off", {{"time_s", f.lift_off_time_s},
                                    {"cam_angle_deg", f.lift_off_cam_angle_deg},
@@ -153,11 +153,11 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
       {"contact_stiffness_base_N_per_m", r.derived.contact_stiffness_base_N_per_m},
       {"preload_N", r.derived.preload_N},
   };
-  j["lift_error"] = {{"mode", r.resolved.lift_error.mode}, {"points", r.lift_error_knots}};
+  j["lift_error"] = {{"mode", to_string(r.resolved.lift_error.mode)}, {"points", r.lift_error_knots}};
   add_program_reports(j, r.table_fits, r.program_warnings);
   const SolverSettings& s = r.resolved.solver;
   j["solver"] = {
-      {"method", s.method},
+      {"method", to_string(s.method)},
       {"output_step_deg", s.output_step_deg},
       {"steps", r.stats.steps},
       {"rhs_evaluations", r.stats.rhs_evaluations},
@@ -168,18 +168,18 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
       {"instruction_set", COSCAD_INSTRUCTION_SET},
   };
   if (include_timing) j["solver"]["wall_time_s"] = r.wall_time_s;
-  if (s.method == "rk4") {
+  if (s.method == SolverMethod::rk4) {
     j["solver"]["step_deg"] = s.step_deg;
   } else {
     j["solver"]["rtol"] = s.rtol;
     j["solver"]["atol"] = s.atol;
-    if (s.method == "cvode") j["solver"]["cvode_method"] = s.cvode_method;
-    if (s.method == "rk45") j["solver"]["rk45_beta"] = s.rk45_beta;
+    if (s.method == SolverMethod::cvode) j["solver"]["cvode_method"] = to_string(s.cvode_method);
+    if (s.method == SolverMethod::rk45) j["solver"]["rk45_beta"] = s.rk45_beta;
   }
   // Events of the reported cycle: lift-off and re-contact angles, and the
   // count per segment.
   nlohmann::json lift_off = nlohmann::json::array(), recontact = nlohmann::json::array();
-  const auto& segments = r.resolved.model.program.segments;
+  const auto& segments = r.program->segments();
   std::vector<std::array<std::size_t, 3>> counts(segments.size(), {0, 0, 0});
   for (const SolverEvent& e : r.events) {
     if (e.kind == "lift_off") lift_off.push_back(e.cam_angle_deg), counts[e.segment][0]++;

@@ -129,24 +129,4 @@ WorkLoadTable parse_work_load_text(const std::string& text, const std::string& s
   return t;
 }
 
-void load_case_tables(Case& c) {
-  ProgramSpec& p = c.model.program;
-  if (!p.table_file.empty() && !p.table) {
-    p.table = std::make_shared<const LiftTable>(read_lift_table_file(p.table_file, "program.table_file"));
-  }
-  for (std::size_t i = 0; i < p.segments.size(); ++i) {
-    SegmentSpec& s = p.segments[i];
-    if (!s.table_file.empty() && !s.table) {
-      s.table = std::make_shared<const LiftTable>(
-          read_lift_table_file(s.table_file, "program.segment[" + std::to_string(i + 1) + "].table_file"));
-    }
-  }
-  FollowerParameters& f = c.model.follower;
-  if (!f.work_load_file.empty() && f.work_load_table_deg.empty()) {
-    const WorkLoadTable w = parse_work_load_text(read_text_file(f.work_load_file, "follower.work_load_file"), f.work_load_file);
-    f.work_load_table_deg = w.angle_deg;
-    f.work_load_table_N = w.load_N;
-  }
-}
-
 }  // namespace coscad

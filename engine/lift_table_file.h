@@ -28,8 +28,4 @@ struct WorkLoadTable {
 };
 WorkLoadTable parse_work_load_text(const std::string& text, const std::string& source);
 
-// Reads every table the case names and has not read yet (program and
-// segment lift tables, the work-load table) into the case.
-void load_case_tables(Case& c);
-
 }  // namespace coscad

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/case_keys.h"
 #include "engine/json_results.h"
 #include "engine/distributed.h"
 #include "engine/parallel.h"
@@ -51,13 +52,16 @@ constexpr const char* kRefusedName = "refused";
 
 std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarloOptions& o,
                                                std::vector<std::string>* refused) {
-  if (base.lift_error.mode != "simulated" && base.lift_error.mode != "inspection_sampled") {
+  if (base.lift_error.mode != LiftErrorMode::simulated && base.lift_error.mode != LiftErrorMode::inspection_sampled) {
     throw_input_error("lift_error.mode", "simulated or inspection_sampled for montecarlo (random realisations)",
-                      "'" + base.lift_error.mode + "'");
+                      "'" + to_string(base.lift_error.mode) + "'");
   }
   if (o.samples < 1) throw_input_error("--samples", "a number of realisations >= 1", std::to_string(o.samples));
   // Rank r of an MPI run takes realisations r, r + size, ...; threads
   // share a rank's items; everything is gathered back in index order.
+  // The case resolved once: its program (every table fitted once), the
+  // error's shape and the inspection data serve every realisation.
+  const Setup setup = resolve(base);
   const Distribution d = distribution();
   const std::size_t mine = o.samples / d.size + (static_cast<std::size_t>(d.rank) < o.samples % d.size ? 1 : 0);
   std::vector<std::string> encoded(mine);
@@ -65,11 +69,10 @@ std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarl
       mine, o.threads,
       [&](std::size_t k) {
         const std::size_t i = static_cast<std::size_t>(d.rank) + k * static_cast<std::size_t>(d.size);
-        Case c = base;
-        c.lift_error.spec.seed = o.consecutive_seeds ? o.seed + i : realisation_seed(o.seed, i);
+        const std::uint64_t seed = o.consecutive_seeds ? o.seed + i : realisation_seed(o.seed, i);
         CriteriaSample s;
         try {
-          flatten(criteria_to_json(simulate_case(c).criteria), "", s);
+          flatten(criteria_to_json(simulate(with_lift_error_seed(setup, seed)).criteria), "", s);
         } catch (const UndercutError& e) {
           // A realisation whose machined cam cannot be cut: counted, left
           // out of the statistics.

@@ -6,8 +6,6 @@
 
 #include "engine/case_keys.h"
 #include "engine/flights.h"
-#include "engine/inspection_file.h"
-#include "engine/lift_table_file.h"
 #include "reference/input_error.h"
 #include "reference/rigid_kinematics.h"
 #include "reference/cam_follower_system.h"
@@ -19,73 +17,6 @@
 #include "solvers/rk4_integrator.h"
 
 namespace coscad {
-
-namespace {
-
-// The cam whose pressure angle and segments shape the simulated error: the
-// program itself, or the same program cut to `reference_motion`.
-std::shared_ptr<const CamProgram> shape_program(const Case& c, std::shared_ptr<const CamProgram> ideal) {
-  if (c.lift_error.reference_motion == "program") return ideal;
-  ProgramSpec spec = c.model.program;
-  spec.motion = c.lift_error.reference_motion;
-  if (c.model.program.motion == "table") {
-    // A whole-cam table: its segments (given, or found in it) with the
-    // travels the table gives them. The fit's levels drift within the
-    // rounding over a found dwell, so the last stroke takes up what keeps
-    // the law program closed (micrometres, immaterial to the shape).
-    spec.segments = ideal->segment_specs();
-    spec.table.reset();
-    double closure = 0.0;
-    std::size_t last_move = spec.segments.size();
-    for (std::size_t i = 0; i < spec.segments.size(); ++i) {
-      SegmentSpec& s = spec.segments[i];
-      s.table.reset();
-      s.table_file.clear();
-      s.lift_m = ideal->segments()[i].travel_m;
-      if (s.kind == SegmentKind::dwell) continue;
-      closure += s.kind == SegmentKind::rise ? s.lift_m : -s.lift_m;
-      last_move = i;
-    }
-    if (last_move < spec.segments.size()) {
-      SegmentSpec& s = spec.segments[last_move];
-      s.lift_m += s.kind == SegmentKind::rise ? -closure : closure;
-    }
-  }
-  for (SegmentSpec& s : spec.segments) s.motion.clear();
-  return std::make_shared<const CamProgram>(spec);
-}
-
-}  // namespace
-
-Excitation build_excitation(const Case& c) {
-  const LiftErrorCase& e = c.lift_error;
-  if (e.mode == "none") return {};
-  auto ideal = std::make_shared<const CamProgram>(c.model.program);
-  const double sm = effective_smoothing(e);
-  MachinedLift m;
-  if (e.mode == "simulated") {
-    const auto shape = shape_program(c, ideal);
-    const DiscreteLiftError knots = simulate_lift_error(*shape, make_cam_geometry(c.model.cam), e.spec);
-    m = simulated_machined_lift(ideal, shape, knots, sm);
-  } else {
-    const InspectionTable table = read_inspection_file(e.file);
-    DiscreteLiftError knots;
-    if (e.mode == "inspection") {
-      if (static_cast<std::size_t>(e.column) > table.realisations_m.size()) {
-        throw_input_error("lift_error.column",
-                          "an error column 1.." + std::to_string(table.realisations_m.size()) + " of '" + e.file + "'",
-                          std::to_string(e.column));
-      }
-      knots = {table.angle_rad, table.realisations_m[static_cast<std::size_t>(e.column) - 1],
-               std::vector<double>(table.angle_rad.size(), e.spec.waviness_sd_m)};
-    } else {
-      knots = draw_realisation(inspection_statistics(table.angle_rad, table.realisations_m), e.spec.seed,
-                               e.spec.generator, e.spec.waviness_sd_m);
-    }
-    m = inspection_machined_lift(ideal, knots, sm);
-  }
-  return {m.lift, m.max_rate_of_deviation_mm_per_deg, m.knots};
-}
 
 namespace {
 
@@ -111,7 +42,7 @@ class Recorder {
   void check_finite(double t, std::span<const double> x) {
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (!std::isfinite(x[i])) {
-        throw SolverFailure("solver " + r_.resolved.solver.method + ": state " + std::to_string(i) +
+        throw SolverFailure("solver " + to_string(r_.resolved.solver.method) + ": state " + std::to_string(i) +
                             " is not finite at t = " + format_number(t) + " s (nominal cam angle " +
                             format_number(t * system_.derived().omega_rad_per_s * 180.0 / std::numbers::pi) +
                             " deg); last good state " + state_text(last_good_));
@@ -200,24 +131,25 @@ Options explicit_rk_options(const SolverSettings& s) {
 
 }  // namespace
 
-SimulationResult simulate_case(const Case& given) {
-  Case c = given;
-  load_case_tables(c);
-  validate_case(c);
+SimulationResult simulate_case(const Case& c) { return simulate(resolve(c)); }
+
+SimulationResult simulate(const Setup& setup) {
+  require_cuttable(setup);
+  const Case& c = setup.resolved;
   const auto start = std::chrono::steady_clock::now();
-  const Excitation excitation = build_excitation(c);
-  const CamGeometryCheck geometry = require_cuttable_cam(c, excitation);
-  const CamFollowerSystem system(c.model, excitation.lift);
+  const Excitation& excitation = setup.excitation;
+  const CamFollowerSystem& system = *setup.system;
   SimulationResult r;
   r.resolved = c;
-  r.warnings = geometry.warnings;
+  r.program = setup.program;
+  r.warnings = setup.cam.warnings;
   r.derived = system.derived();
   r.lift_error_knots = excitation.knots.angle_rad.size();
   r.table_fits = system.program().table_fits();
   r.program_warnings = system.program().warnings();
   const double omega = system.derived().omega_rad_per_s;
 
-  if (c.analysis == "kinematic") {
+  if (c.analysis == Analysis::kinematic) {
     r.cycle = rigid_cycle(system, c.solver.output_step_deg);
   } else {
     r.state_size = system.size();
@@ -230,7 +162,7 @@ SimulationResult simulate_case(const Case& given) {
     r.cycle.reserve(per_cycle);
     r.states.reserve(per_cycle * r.state_size);
     Recorder rec(system, r, static_cast<double>(first) * dt_out);
-    if (c.solver.method == "rk4") {
+    if (c.solver.method == SolverMethod::rk4) {
       run_rk4(c, system, rec, r, first, total);
     } else {
       std::vector<double> grid(per_cycle);
@@ -242,16 +174,16 @@ SimulationResult simulate_case(const Case& given) {
         rec.event(t, state, k, direction);
       };
       try {
-        if (c.solver.method == "rk45") {
+        if (c.solver.method == SolverMethod::rk45) {
           Rk45Options o = explicit_rk_options<Rk45Options>(c.solver);
           o.beta = c.solver.rk45_beta;
           r.stats = Rk45Integrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
-        } else if (c.solver.method == "dop853") {
+        } else if (c.solver.method == SolverMethod::dop853) {
           const Dop853Options o = explicit_rk_options<Dop853Options>(c.solver);
           r.stats = Dop853Integrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
         } else {
           CvodeOptions o;
-          o.method = c.solver.cvode_method == "adams" ? CvodeMethod::adams : CvodeMethod::bdf;
+          o.method = c.solver.cvode_method;
           o.rtol = c.solver.rtol;
           o.atol = c.solver.atol;
           r.stats = CvodeIntegrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
@@ -259,7 +191,7 @@ SimulationResult simulate_case(const Case& given) {
       } catch (const SolverFailure&) {
         throw;
       } catch (const std::runtime_error& e) {
-        throw SolverFailure("solver " + c.solver.method + ": " + e.what());
+        throw SolverFailure("solver " + to_string(c.solver.method) + ": " + e.what());
       }
     }
   }
@@ -270,11 +202,10 @@ SimulationResult simulate_case(const Case& given) {
   return r;
 }
 
-std::string rk4_stability_warning(const Case& given) {
-  if (given.solver.method != "rk4" || given.analysis == "kinematic") return "";
-  Case c = given;
-  load_case_tables(c);
-  const CamFollowerSystem system(c.model);
+std::string rk4_stability_warning(const Setup& s) {
+  const Case& c = s.resolved;
+  if (c.solver.method != SolverMethod::rk4 || c.analysis == Analysis::kinematic) return "";
+  const CamFollowerSystem& system = *s.system;
   double w_max = natural_frequencies(system).torsional_rad_per_s;
   for (double w : translational_modal_frequencies(system)) w_max = std::max(w_max, w);
   const double h = c.solver.step_deg * std::numbers::pi / 180.0 / system.derived().omega_rad_per_s;
@@ -289,39 +220,24 @@ std::string rk4_stability_warning(const Case& given) {
          "(a smaller step, or solver.method = rk45, dop853 or cvode)";
 }
 
-CamGeometryCheck check_cam_geometry(const Case& c, const Excitation& excitation) {
-  const CamProgram program(c.model.program);
-  const CamGeometry g = make_cam_geometry(c.model.cam);
-  CamGeometryCheck out;
-  out.machined = excitation.lift != nullptr;
-  out.report = analyse_cam_geometry(g, out.machined ? *excitation.lift : program, program);
-  out.warnings = pressure_angle_warnings(out.report, c.model.cam.pressure_angle_limit_deg);
-  return out;
-}
+TheoryResult theory_case(const Case& c) { return theory(resolve(c)); }
 
-CamGeometryCheck require_cuttable_cam(const Case& c, const Excitation& excitation) {
-  CamGeometryCheck out = check_cam_geometry(c, excitation);
-  if (out.report.refused()) throw UndercutError(undercut_message(make_cam_geometry(c.model.cam), out.report));
-  return out;
-}
-
-TheoryResult theory_case(const Case& given) {
-  Case c = given;
-  load_case_tables(c);
-  const CamFollowerSystem system(c.model);
-  CamGeometryCheck geometry = check_cam_geometry(c, build_excitation(c));
+TheoryResult theory(const Setup& s) {
+  const CamFollowerSystem& system = *s.system;
+  CamGeometryCheck geometry = s.cam;
   if (geometry.report.refused()) {
-    geometry.warnings.insert(geometry.warnings.begin(), undercut_message(make_cam_geometry(c.model.cam), geometry.report));
+    geometry.warnings.insert(geometry.warnings.begin(),
+                             undercut_message(make_cam_geometry(s.resolved.model.cam), geometry.report));
   }
-  return {c,
+  return {s.resolved,
           system.derived(),
           theoretical_maxima(system),
           natural_frequencies(system),
           translational_modal_frequencies(system),
-          spring_chain_modal_frequencies(c.model.spring),
-          spring_chain_closed_form_modes(c.model.spring),
-          system.program().table_fits(),
-          system.program().warnings(),
+          spring_chain_modal_frequencies(s.resolved.model.spring),
+          spring_chain_closed_form_modes(s.resolved.model.spring),
+          s.program->table_fits(),
+          s.program->warnings(),
           geometry};
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "engine/case.h"
+#include "engine/setup.h"
 #include "reference/lift_table.h"
 #include "reference/cam_geometry.h"
 #include "reference/criteria.h"
@@ -70,6 +71,9 @@ struct Flight {
 
 struct SimulationResult {
   Case resolved;
+  // The ideal program the run used: its segments (given, or found in a
+  // whole-cam table) are the ones the results name.
+  std::shared_ptr<const CamProgram> program;
   DerivedProperties derived;
   std::size_t state_size = 0;
   std::vector<SystemSample> cycle;   // the reported cycle, one per grid point
@@ -86,16 +90,6 @@ struct SimulationResult {
   std::vector<std::string> warnings;  // pressure angles over cam.pressure_angle_limit_deg
 };
 
-// The lift that drives the model: the ideal program, or with
-// manufacturing error the spline of section 4.5.3 (throws InputError for a
-// bad inspection file).
-struct Excitation {
-  std::shared_ptr<const LiftProfile> lift;  // null: the ideal program
-  std::optional<double> max_rate_of_deviation_mm_per_deg;
-  DiscreteLiftError knots;
-};
-Excitation build_excitation(const Case& c);
-
 // A solver that fails (a non-finite state, a step-size underflow, a
 // SUNDIALS error): the message has the time, cam angle, state and the
 // solver's own words.
@@ -104,8 +98,10 @@ class SolverFailure : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Throws InputError for an inconsistent case, SolverFailure for a failed run.
-// Tables the case names are read first (lift_table_file.h).
+// The dynamics of a resolved setup (engine/setup.h). Throws UndercutError
+// for a cam that cannot be cut, SolverFailure for a failed run.
+SimulationResult simulate(const Setup& s);
+// simulate(resolve(c)): throws InputError for a bad case as well.
 SimulationResult simulate_case(const Case& c);
 
 // RK4's stability on the stiffest mode of the case: h w_max for
@@ -113,19 +109,7 @@ SimulationResult simulate_case(const Case& c);
 // the torsional one), against RK4's limit on the imaginary axis, 2 sqrt(2).
 // Empty text when the step is safe (or the method is not rk4); otherwise a
 // warning to show before running.
-std::string rk4_stability_warning(const Case& c);
-
-// The cam as it is cut: the geometry of the machined lift when
-// the case has lift error (its one realisation), else of the ideal program.
-struct CamGeometryCheck {
-  CamGeometryReport report;
-  bool machined = false;
-  std::vector<std::string> warnings;  // pressure angles over the limit
-};
-CamGeometryCheck check_cam_geometry(const Case& c, const Excitation& excitation);
-// The same, throwing UndercutError for an undercut cam (the dynamics and
-// the studies refuse it).
-CamGeometryCheck require_cuttable_cam(const Case& c, const Excitation& excitation);
+std::string rk4_stability_warning(const Setup& s);
 
 struct TheoryResult {
   Case resolved;
@@ -140,6 +124,7 @@ struct TheoryResult {
   CamGeometryCheck geometry;
 };
 
-TheoryResult theory_case(const Case& c);
+TheoryResult theory(const Setup& s);
+TheoryResult theory_case(const Case& c);  // theory(resolve(c))
 
 }  // namespace coscad

@@ -14,10 +14,12 @@ namespace coscad {
 nlohmann::json run_sweep(const Case& base, const SweepOptions& o) {
   if (o.values.empty()) throw_input_error("sweep " + o.key, "at least one value (KEY=V1,V2,...)", "none");
   std::vector<Case> cases;
+  std::vector<Setup> setups;
   for (const std::string& v : o.values) {
     Case c = base;
     apply_assignment(c, o.key + "=" + v);  // every value is checked before anything runs
-    validate_case(c);
+    if (o.samples > 0) check_case(c);
+    else setups.push_back(resolve(c));
     cases.push_back(c);
   }
   std::vector<nlohmann::json> points(cases.size());
@@ -36,7 +38,7 @@ nlohmann::json run_sweep(const Case& base, const SweepOptions& o) {
   } else {
     parallel_for(cases.size(), o.threads, [&](std::size_t i) {
       try {
-        points[i] = criteria_to_json(simulate_case(cases[i]).criteria);
+        points[i] = criteria_to_json(simulate(setups[i]).criteria);
       } catch (const UndercutError& e) {
         refused[i] = e.what();
       }

@@ -47,7 +47,7 @@ TraceColumns trace_columns(const SimulationResult& r) {
   std::vector<SegmentKind> kinds;
   std::size_t last_segment = SIZE_MAX;
   std::uint8_t code = 0;
-  const auto& segments = r.resolved.model.program.segments;
+  const auto& segments = r.program->segments();
   const double deg = 180.0 / std::numbers::pi;
   // cam_angle_deg is the drive angle w t of the output grid (0, 0.1, ...);
   // the cam's own angle theta_c, which lags it by the shaft twist, follows.

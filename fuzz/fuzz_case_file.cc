@@ -3,7 +3,7 @@
 // One input is the text of a case file. It is read over the default case
 // with load_case_text (toml++ parse, then every key through the registry of
 // engine/case_keys.h), and a case that reads is validated as a run would
-// validate it: validate_case, the cam program (CamProgram) and the cam
+// validate it: check_case, the cam program (CamProgram) and the cam
 // geometry (make_cam_geometry). No simulation is run (far too slow).
 // coscad::InputError is the expected rejection; anything else escapes.
 #include <string>
@@ -24,7 +24,7 @@ int case_file_one_input(const std::uint8_t* data, std::size_t size) {
   try {
     Case c;
     load_case_text(c, text, "fuzz.toml");
-    validate_case(c);
+    check_case(c);
     const CamProgram program(c.model.program);
     const CamGeometry geometry = make_cam_geometry(c.model.cam);
     (void)program;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -122,8 +123,9 @@ void warn(const std::string& text) {
 
 // Where the last simulate call of this thread spent its time, in ms
 // (bench/python_module.py reads it with _coscad.last_simulate_profile()).
-// `run` is simulate_case's own timed region, the one `coscad simulate
-// --repeat` reports; `simulate` is the whole simulate_case call.
+// `case` is the case read and resolved (engine/setup.h: files, fits, the
+// cam check, the model); `run` is simulate's own timed region, the one
+// `coscad simulate --repeat` reports; `simulate` is the whole simulate call.
 struct SimulateProfile {
   double case_ms = 0, stability_ms = 0, simulate_ms = 0, run_ms = 0, json_ms = 0, trace_ms = 0, arrays_ms = 0,
          document_ms = 0, total_ms = 0;
@@ -148,13 +150,13 @@ py::tuple simulate(const std::string& path, const py::object& object, const std:
   SimulateProfile p;
   Stopwatch watch;
   const json given = case_object(object);
-  coscad::Case c;
+  std::optional<coscad::Setup> setup;
   std::string warning;
   {
     py::gil_scoped_release release;
-    c = coscad::case_from_inputs(path, given, sets);
+    setup = coscad::resolve(coscad::case_from_inputs(path, given, sets));
     p.case_ms = watch.lap();
-    warning = coscad::rk4_stability_warning(c);
+    warning = coscad::rk4_stability_warning(*setup);
     p.stability_ms = watch.lap();
   }
   warn(warning);  // before the run, as the CLI prints it (the GIL is needed for it)
@@ -164,7 +166,7 @@ py::tuple simulate(const std::string& path, const py::object& object, const std:
   json j;
   {
     py::gil_scoped_release release;
-    r = coscad::simulate_case(c);
+    r = coscad::simulate(*setup);
     p.simulate_ms = watch.lap();
     p.run_ms = r.wall_time_s * 1e3;
     j = coscad::simulation_to_json(r, true);

@@ -9,9 +9,11 @@ namespace coscad {
 
 CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p,
                                      std::shared_ptr<const LiftProfile> lift)
-    : params_(p),
-      program_(std::make_shared<CamProgram>(p.program)),
-      dof_(p.spring.surge ? 7 : 4) {
+    : CamFollowerSystem(p, std::make_shared<const CamProgram>(p.program), std::move(lift)) {}
+
+CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p, std::shared_ptr<const CamProgram> program,
+                                     std::shared_ptr<const LiftProfile> lift)
+    : params_(p), program_(std::move(program)), dof_(p.spring.surge ? 7 : 4) {
   lift_ = lift ? std::move(lift) : program_;
   ideal_lift_ = lift_ == program_;
   breaks_ = lift_->acceleration_discontinuities();
@@ -40,16 +42,39 @@ CamFollowerSystem::CamFollowerSystem(const CamFollowerParameters& p,
   inverse_.roller = 1.0 / p.follower.roller_mass_kg;
   inverse_.follower = 1.0 / d.follower_mass_kg;
   for (std::size_t i = 0; i < 3; ++i) inverse_.chain[i] = 1.0 / d.chain.mass_kg[i];
-  for (const SegmentSpec& s : p.program.segments) {
+  // The program's own segments (given, or found in a whole-cam table,
+  // which carry no load of their own).
+  const std::vector<SegmentSpec>& specs = program_->segment_specs();
+  for (const SegmentSpec& s : specs) {
     if (s.work_load_N) constant_load_ = false;
   }
   if (!p.follower.work_load_table_deg.empty()) constant_load_ = false;
   for (std::size_t i = 0; i < program_->segments().size(); ++i) {
-    const auto& specs = p.program.segments;
-    const bool given = p.program.segments_given || p.program.motion != "table";
-    segment_load_N_.push_back(given && i < specs.size() && specs[i].work_load_N ? *specs[i].work_load_N
-                                                                                : p.follower.work_load_N);
+    segment_load_N_.push_back(i < specs.size() && specs[i].work_load_N ? *specs[i].work_load_N
+                                                                       : p.follower.work_load_N);
   }
+  add_work_load_breaks();
+}
+
+void CamFollowerSystem::add_work_load_breaks() {
+  // Steps of the work load are discontinuities of the right-hand side as the
+  // lift's acceleration steps are (docs/model.md section 7.3), so the same
+  // event restarts the adaptive solvers across them: a per-segment load
+  // steps where a segment's load differs from the one before it, and a
+  // work-load table, linear between its rows, has a kink at each row.
+  const std::vector<Segment>& segs = program_->segments();
+  const std::size_t n = segs.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (segment_load_N_[i] != segment_load_N_[(i + n - 1) % n]) breaks_.push_back(wrap_angle(segs[i].start_rad));
+  }
+  for (double deg : params_.follower.work_load_table_deg) breaks_.push_back(deg * std::numbers::pi / 180.0);
+  std::sort(breaks_.begin(), breaks_.end());
+  // One break where a lift step and a load step coincide (the same segment
+  // end computed twice).
+  constexpr double kSameBreakRad = 1e-12;
+  breaks_.erase(std::unique(breaks_.begin(), breaks_.end(),
+                            [](double a, double b) { return b - a <= kSameBreakRad; }),
+                breaks_.end());
 }
 
 double CamFollowerSystem::variable_work_load_N(double theta) const {

@@ -85,8 +85,15 @@ class CamFollowerSystem {
   // `lift` is the machined lift that drives the dynamics; null means the
   // ideal program. The ideal program always defines the segments and the
   // theoretical acceleration of the criteria.
+  //
+  // `program` is the ideal program built from params.program (the engine
+  // builds it once per case, engine/setup.h, every table fitted once); the
+  // model never reads params.program itself. The first form builds it here
+  // (tests, examples and benchmarks without tables).
   explicit CamFollowerSystem(const CamFollowerParameters& params,
                              std::shared_ptr<const LiftProfile> lift = nullptr);
+  CamFollowerSystem(const CamFollowerParameters& params, std::shared_ptr<const CamProgram> program,
+                    std::shared_ptr<const LiftProfile> lift);
 
   std::size_t size() const { return 2 * dof_; }
   std::size_t degrees_of_freedom() const { return dof_; }
@@ -117,9 +124,10 @@ class CamFollowerSystem {
   //        located as one event.
   //   g2 = sin(pi m(theta_c)), m rising by one between consecutive
   //        acceleration steps of the lift (parabolic and simple harmonic
-  //        dwell transitions, parabolic mid-segment): a zero at each, so the
-  //        adaptive solvers restart across them (present only if the lift
-  //        has such steps).
+  //        dwell transitions, parabolic mid-segment) and steps of the work
+  //        load (a segment's own F_w, the rows of a work-load table): a zero
+  //        at each, so the adaptive solvers restart across them (present
+  //        only if there are such steps).
   static constexpr std::size_t kContactEvent = 0;
   static constexpr std::size_t kFrictionEvent = 1;
   static constexpr std::size_t kLiftDiscontinuityEvent = 2;
@@ -222,7 +230,8 @@ class CamFollowerSystem {
   std::shared_ptr<const CamProgram> program_;
   std::shared_ptr<const LiftProfile> lift_;
   bool ideal_lift_;             // lift_ is program_: call it without the virtual dispatch
-  std::vector<double> breaks_;  // acceleration steps of the lift [rad]
+  std::vector<double> breaks_;  // acceleration steps of the lift and steps of the work load [rad]
+  void add_work_load_breaks();
   DerivedProperties derived_;
   ContactStiffness stiffness_;  // K_h(R_c) of derived_.contact
   // 1 / the masses and the inertia of the equations: the accelerations are

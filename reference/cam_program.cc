@@ -11,19 +11,8 @@
 namespace coscad {
 
 namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 }  // namespace
-
-double wrap_angle_general(double theta) {
-  if (theta >= 0.0 && theta < kTwoPi) return theta;
-  // floor is far cheaper than fmod; the reduction is exact to rounding of
-  // the product (1e-16 rad for the few cycles simulated).
-  double w = theta - kTwoPi * std::floor(theta / kTwoPi);
-  if (w < 0.0) w += kTwoPi;
-  if (w >= kTwoPi) w -= kTwoPi;  // fmod of a value just below a multiple
-  return w;
-}
 
 const char* segment_kind_name(SegmentKind kind) {
   switch (kind) {
@@ -191,7 +180,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     level_tolerance_ = table_level_tolerance(tables_.front()->summary());
     // A whole-cam table sets every segment's lift: a segment's own motion,
     // travel or table would be ignored, so it is refused.
-    for (std::size_t i = 0; spec.segments_given && i < spec.segments.size(); ++i) {
+    for (std::size_t i = 0; i < spec.segments.size(); ++i) {
       const SegmentSpec& s = spec.segments[i];
       const std::string key = "program.segment[" + std::to_string(i + 1) + "]";
       if (!s.motion.empty() && s.motion != "table") {
@@ -207,7 +196,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
                           "'" + s.table_file + "'");
       }
     }
-    if (!spec.segments_given) add_segments_from_table(spec);
+    if (spec.segments.empty()) add_segments_from_table(spec);
     else fit_table_stretches(spec);
   }
   if (segments_spec_.empty()) {

@@ -51,10 +51,9 @@ struct ProgramSpec {
   std::string motion = "cycloidal";
   double lift_m = 0.0254;
   std::vector<double> polynomial_coefficients;  // for motion "user_polynomial"
+  // A law program needs at least one; a whole-cam table without any finds
+  // its own (dwell, rise, return from the fitted lift).
   std::vector<SegmentSpec> segments;
-  // Set once a case file or --set gives segments: a whole-cam table without
-  // them finds its own (dwell, rise, return from the fitted lift).
-  bool segments_given = false;
   std::string table_file;
   std::shared_ptr<const LiftTable> table;
   std::optional<double> table_smoothing;   // SM; unset: the number of rows

@@ -1,5 +1,7 @@
 #include "reference/lift_table.h"
 
+#include <atomic>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -23,9 +25,16 @@ std::string row_at(const LiftTable& t, std::size_t i) {
 }
 }  // namespace
 
+namespace {
+std::atomic<std::size_t> fits_made{0};
+}  // namespace
+
+std::size_t table_fit_count() { return fits_made.load(std::memory_order_relaxed); }
+
 TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, double end_deg,
                        std::optional<double> rounding_m, std::optional<double> smoothing,
                        std::optional<double> start_level_m, std::optional<double> end_level_m) {
+  fits_made.fetch_add(1, std::memory_order_relaxed);
   const std::size_t rows = t.angle_deg.size();
   if (rows < kMinTableRows) {
     throw_input_error(t.source, "at least " + std::to_string(kMinTableRows) + " data lines of cam angle and lift",

@@ -49,6 +49,10 @@ struct TableFitSummary {
   double rms_deviation_m = 0.0;
 };
 
+// Work counter: the TableCurve fits this process has made (every thread);
+// tests use it to see that each table is fitted once per run.
+std::size_t table_fit_count();
+
 class TableCurve {
  public:
   // Whole cam (periodic): the table covers 0-360 deg (first angle 0, last

@@ -44,11 +44,11 @@
 #include <type_traits>
 #include <vector>
 
+#include "solvers/cvode_method.h"
 #include "solvers/ode_system.h"
 
 namespace coscad {
 
-enum class CvodeMethod { bdf, adams };
 
 struct CvodeOptions {
   CvodeMethod method = CvodeMethod::bdf;

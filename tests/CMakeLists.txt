@@ -41,6 +41,7 @@ coscad_add_test(test_benchmark_kit test_benchmark_kit.cc)
 target_link_libraries(test_benchmark_kit PRIVATE tomlplusplus::tomlplusplus)
 coscad_add_test(test_flights test_flights.cc)
 coscad_add_test(test_cam_geometry test_cam_geometry.cc)
+coscad_add_test(test_setup test_setup.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.

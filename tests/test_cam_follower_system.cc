@@ -303,7 +303,7 @@ TEST_CASE("a slow cam's contact force follows the work-load table quasi-statical
   c.model.follower.work_load_table_N = {0.0, 200.0, -100.0, 50.0};
   const SimulationResult dynamic = simulate_case(c);
   Case rigid = c;
-  rigid.analysis = "kinematic";
+  rigid.analysis = Analysis::kinematic;
   const SimulationResult quasi = simulate_case(rigid);
   REQUIRE(dynamic.cycle.size() == quasi.cycle.size());
   // At 30 rpm the inertia terms are 4e-4 of 1500 rpm's and the rigid force

@@ -113,7 +113,7 @@ TEST_CASE("the continuous-acceleration laws tabulated and rounded reproduce thei
       Case table = closed;
       table.model.program.table = std::make_shared<const LiftTable>(tabulate(CamProgram(closed.model.program), step, 1e-6));
       table.model.program.motion = "table";
-      table.model.program.segments_given = true;
+      table.program_segments_given = true;
       const SimulationResult b = simulate_case(table);
       INFO(law << " tabulated every " << step << " deg");
       auto same = [](std::optional<double> x, std::optional<double> y, double rel) {
@@ -173,7 +173,7 @@ TEST_CASE("equally valid tables of one law spread the RMS deviation by more than
     Case table = closed;
     table.model.program.table = std::make_shared<const LiftTable>(t);
     table.model.program.motion = "table";
-    table.model.program.segments_given = true;
+    table.program_segments_given = true;
     const double rms = simulate_case(table).criteria.rms_deviation_m_per_s2;
     lo = std::min(lo, rms / reference);
     hi = std::max(hi, rms / reference);
@@ -228,8 +228,8 @@ TEST_CASE("a whole-cam table finds its dwells, rises and returns", "[table][prog
   Case c;
   apply_assignment(c, "program.motion=table");
   apply_assignment(c, std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv");
-  load_case_tables(c);
-  const CamProgram p(c.model.program);
+  const Setup setup = resolve(c);
+  const CamProgram& p = *setup.program;
   // Base circle 0-60 and 300-360 (the ramps are motion), rise to the nose at
   // 180, return.
   REQUIRE(p.segments().size() == 4);
@@ -292,7 +292,7 @@ TEST_CASE("parabolic and simple harmonic tables round off their acceleration ste
     Case table = closed;
     table.model.program.table = std::make_shared<const LiftTable>(tabulate(exact, 0.5, 1e-6));
     table.model.program.motion = "table";
-    table.model.program.segments_given = true;
+    table.program_segments_given = true;
     const CamProgram fitted(table.model.program);
     INFO(law);
     CHECK_FALSE(exact.acceleration_discontinuities().empty());
@@ -316,12 +316,13 @@ TEST_CASE("a whole-cam table program refuses a segment's own motion, travel or t
   Case c;
   apply_assignment(c, "program.motion=table");
   apply_assignment(c, std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv");
-  load_case_tables(c);
+  c.model.program.table =
+      std::make_shared<const LiftTable>(read_lift_table_file(c.model.program.table_file, "program.table_file"));
   c.model.program.segments = {{SegmentKind::dwell, 60.0},
                               {SegmentKind::rise, 180.0, "cycloidal"},
                               {SegmentKind::fall, 300.0},
                               {SegmentKind::dwell, 360.0}};
-  c.model.program.segments_given = true;
+  c.program_segments_given = true;
   CHECK_THROWS_WITH(CamProgram(c.model.program),
                     "program.segment[2].motion: expected no motion of its own (program.motion = table: every segment "
                     "reads the table), got 'cycloidal'");
@@ -347,8 +348,8 @@ TEST_CASE("a lift error shaped by a law follows the segments found in a whole-ca
   apply_assignment(c, std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv");
   apply_assignment(c, "lift_error.mode=simulated");
   apply_assignment(c, "lift_error.reference_motion=cycloidal");
-  load_case_tables(c);
-  const CamProgram found(c.model.program);
+  const Setup setup = resolve(c);
+  const CamProgram& found = *setup.program;
   REQUIRE(found.segments().size() == 4);
   // The same law on the found segments and travels, written out by hand.
   Case law = c;
@@ -359,9 +360,9 @@ TEST_CASE("a lift error shaped by a law follows the segments found in a whole-ca
     law.model.program.segments[i].motion.clear();
     law.model.program.segments[i].lift_m = found.segments()[i].travel_m;
   }
-  law.model.program.segments_given = true;
+  law.program_segments_given = true;
   law.lift_error.reference_motion = "program";
-  const Excitation a = build_excitation(c), b = build_excitation(law);
+  const Excitation a = setup.excitation, b = resolve(law).excitation;
   REQUIRE(a.knots.error_m.size() == b.knots.error_m.size());
   // The shapes differ only by the closure fix of micrometres in one travel.
   constexpr double kSameAtol = 1e-9;  // m, against errors of order 1e-5 m
@@ -373,7 +374,7 @@ TEST_CASE("a lift error shaped by a law follows the segments found in a whole-ca
   // The spec's default segments (the old behaviour) shape it differently.
   Case fallback = law;
   fallback.model.program.segments = default_program().segments;
-  const Excitation d = build_excitation(fallback);
+  const Excitation d = resolve(fallback).excitation;
   double apart = 0.0;
   for (std::size_t k = 0; k < a.knots.error_m.size(); ++k) {
     apart = std::max(apart, std::abs(a.knots.error_m[k] - d.knots.error_m[k]));

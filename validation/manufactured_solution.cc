@@ -331,7 +331,7 @@ nlohmann::json manufactured_study(const Case& base) {
   const std::vector<double> rtols{1e-5, 1e-6, 1e-7, 1e-8, 1e-9};
   constexpr double kAtolPerRtol = 1e-4;  // the scale of the lift (~1e-2 m) times a margin of 100
   std::vector<double> e45, ecv, e853;
-  const CvodeMethod method = c.solver.cvode_method == "adams" ? CvodeMethod::adams : CvodeMethod::bdf;
+  const CvodeMethod method = c.solver.cvode_method;
   for (double r : rtols) {
     e45.push_back(run_rk45(sys, ms, r, kAtolPerRtol * r, c.solver.rk45_beta).max_error_N);
     ecv.push_back(run_cvode(sys, ms, r, kAtolPerRtol * r, method).max_error_N);

@@ -178,8 +178,9 @@ nlohmann::json step_table_study(const Case& c) {
 }
 
 nlohmann::json ringing_study(const Case& c) {
-  const SimulationResult r = simulate_case(c);
-  const CamFollowerSystem system(c.model);
+  const Setup setup = resolve(c);
+  const SimulationResult r = simulate(setup);
+  const CamFollowerSystem& system = *setup.system;
   std::vector<double> t, accel, speed;
   for (const SystemSample& s : r.cycle) {
     if (!system.program().is_upper_dwell(s.segment)) continue;
@@ -205,12 +206,12 @@ nlohmann::json ringing_study(const Case& c) {
 
 nlohmann::json jump_speed_study(const Case& c) {
   Case perfect = c;
-  perfect.lift_error.mode = "none";
+  perfect.lift_error.mode = LiftErrorMode::none;
   const JumpOnset p = find_jump_onset(perfect);
   // With profile errors the onset is a random variable: its distribution
   // over realisations (seeds derived from the case's).
   Case errors = c;
-  if (errors.lift_error.mode == "none") errors.lift_error.mode = "simulated";
+  if (errors.lift_error.mode == LiftErrorMode::none) errors.lift_error.mode = LiftErrorMode::simulated;
   constexpr std::size_t kRealisations = 100;
   std::vector<double> onsets(kRealisations);
   std::vector<std::string> kinds(kRealisations);
@@ -268,7 +269,7 @@ nlohmann::json ratings_study(const Case& c, std::size_t samples) {
     };
     std::array<double, 5> v{};
     // A perfect profile or one measured table: one deterministic run.
-    if (m.lift_error.mode == "none" || m.lift_error.mode == "inspection") {
+    if (m.lift_error.mode == LiftErrorMode::none || m.lift_error.mode == LiftErrorMode::inspection) {
       v = take(simulate_case(m).criteria);
     } else {
       const std::vector<CriteriaSample>& s = memoised_montecarlo(m, samples, m.lift_error.spec.seed);
@@ -310,7 +311,7 @@ nlohmann::json ratings_study(const Case& c, std::size_t samples) {
                                            {"return_min_N", rows[i].return_min},
                                            {"torque_rise_N_m", rows[i].torque}}}};
   }
-  const bool one_run = c.lift_error.mode == "none" || c.lift_error.mode == "inspection";
+  const bool one_run = c.lift_error.mode == LiftErrorMode::none || c.lift_error.mode == LiftErrorMode::inspection;
   return {{"motions", motions},
           {"basis", one_run ? "one run" : "medians of " + std::to_string(samples) + " realisations"}};
 }

@@ -1,0 +1,161 @@
+#include "engine/setup.h"
+
+#include "engine/case_keys.h"
+#include "engine/inspection_file.h"
+#include "engine/lift_table_file.h"
+#include "reference/cam_follower_system.h"
+#include "reference/input_error.h"
+
+namespace coscad {
+namespace {
+
+// The program as the model reads it: a whole-cam table without given
+// segments finds its own, and every table the case names is read here, once.
+ProgramSpec program_spec(const Case& c) {
+  ProgramSpec spec = c.model.program;
+  if (spec.motion == "table" && !c.program_segments_given) spec.segments.clear();
+  if (!spec.table_file.empty() && !spec.table) {
+    spec.table = std::make_shared<const LiftTable>(read_lift_table_file(spec.table_file, "program.table_file"));
+  }
+  for (std::size_t i = 0; i < spec.segments.size(); ++i) {
+    SegmentSpec& s = spec.segments[i];
+    if (!s.table_file.empty() && !s.table) {
+      s.table = std::make_shared<const LiftTable>(
+          read_lift_table_file(s.table_file, "program.segment[" + std::to_string(i + 1) + "].table_file"));
+    }
+  }
+  return spec;
+}
+
+// The model's parameters: the case's, with the built program's spec and the
+// work-load table's rows.
+CamFollowerParameters model_parameters(const Case& c, const ProgramSpec& spec) {
+  CamFollowerParameters p = c.model;
+  p.program = spec;
+  FollowerParameters& f = p.follower;
+  if (!f.work_load_file.empty() && f.work_load_table_deg.empty()) {
+    const WorkLoadTable w =
+        parse_work_load_text(read_text_file(f.work_load_file, "follower.work_load_file"), f.work_load_file);
+    f.work_load_table_deg = w.angle_deg;
+    f.work_load_table_N = w.load_N;
+  }
+  return p;
+}
+
+// The cam whose pressure angle and segments shape the simulated error: the
+// program itself, or the same program cut to `reference_motion`.
+std::shared_ptr<const CamProgram> shape_program(const Case& c, const std::shared_ptr<const CamProgram>& ideal) {
+  if (c.lift_error.reference_motion == "program") return ideal;
+  ProgramSpec spec = c.model.program;
+  spec.motion = c.lift_error.reference_motion;
+  if (c.model.program.motion == "table") {
+    // A whole-cam table: its segments (given, or found in it) with the
+    // travels the table gives them. The fit's levels drift within the
+    // rounding over a found dwell, so the last stroke takes up what keeps
+    // the law program closed (micrometres, immaterial to the shape).
+    spec.segments = ideal->segment_specs();
+    spec.table.reset();
+    spec.table_file.clear();
+    double closure = 0.0;
+    std::size_t last_move = spec.segments.size();
+    for (std::size_t i = 0; i < spec.segments.size(); ++i) {
+      SegmentSpec& s = spec.segments[i];
+      s.table.reset();
+      s.table_file.clear();
+      s.lift_m = ideal->segments()[i].travel_m;
+      if (s.kind == SegmentKind::dwell) continue;
+      closure += s.kind == SegmentKind::rise ? s.lift_m : -s.lift_m;
+      last_move = i;
+    }
+    if (last_move < spec.segments.size()) {
+      SegmentSpec& s = spec.segments[last_move];
+      s.lift_m += s.kind == SegmentKind::rise ? -closure : closure;
+    }
+  }
+  for (SegmentSpec& s : spec.segments) s.motion.clear();
+  return std::make_shared<const CamProgram>(spec);
+}
+
+Excitation build_excitation(const Setup& s) {
+  const LiftErrorCase& e = s.resolved.lift_error;
+  if (e.mode == LiftErrorMode::none) return {};
+  const double sm = effective_smoothing(e);
+  MachinedLift m;
+  if (e.mode == LiftErrorMode::simulated) {
+    const DiscreteLiftError knots =
+        simulate_lift_error(*s.error_shape, make_cam_geometry(s.resolved.model.cam), e.spec);
+    m = simulated_machined_lift(s.program, s.error_shape, knots, sm);
+  } else {
+    const InspectionTable& table = *s.inspection;
+    DiscreteLiftError knots;
+    if (e.mode == LiftErrorMode::inspection) {
+      if (static_cast<std::size_t>(e.column) > table.realisations_m.size()) {
+        throw_input_error("lift_error.column",
+                          "an error column 1.." + std::to_string(table.realisations_m.size()) + " of '" + e.file + "'",
+                          std::to_string(e.column));
+      }
+      knots = {table.angle_rad, table.realisations_m[static_cast<std::size_t>(e.column) - 1],
+               std::vector<double>(table.angle_rad.size(), e.spec.waviness_sd_m)};
+    } else {
+      knots = draw_realisation(inspection_statistics(table.angle_rad, table.realisations_m), e.spec.seed,
+                               e.spec.generator, e.spec.waviness_sd_m);
+    }
+    m = inspection_machined_lift(s.program, knots, sm);
+  }
+  return {m.lift, m.max_rate_of_deviation_mm_per_deg, m.knots};
+}
+
+CamGeometryCheck check_cam(const Setup& s) {
+  const CamGeometry g = make_cam_geometry(s.resolved.model.cam);
+  CamGeometryCheck out;
+  out.machined = s.excitation.lift != nullptr;
+  out.report = analyse_cam_geometry(g, s.machined_lift(), *s.program);
+  out.warnings = pressure_angle_warnings(out.report, s.resolved.model.cam.pressure_angle_limit_deg);
+  return out;
+}
+
+// The realisation-dependent part: excitation, cam check, model.
+void build_realisation(Setup& s, const CamFollowerParameters& params) {
+  s.excitation = build_excitation(s);
+  s.cam = check_cam(s);
+  s.system = std::make_shared<const CamFollowerSystem>(params, s.program, s.excitation.lift);
+}
+
+}  // namespace
+
+const LiftProfile& Setup::machined_lift() const {
+  return excitation.lift ? *excitation.lift : static_cast<const LiftProfile&>(*program);
+}
+
+Setup resolve(const Case& c) {
+  check_case(c);
+  Setup s;
+  s.resolved = c;
+  const ProgramSpec spec = program_spec(c);
+  s.program = std::make_shared<const CamProgram>(spec);
+  const LiftErrorMode mode = c.lift_error.mode;
+  if (mode == LiftErrorMode::simulated) s.error_shape = shape_program(c, s.program);
+  if (mode == LiftErrorMode::inspection || mode == LiftErrorMode::inspection_sampled) {
+    s.inspection = std::make_shared<const InspectionTable>(read_inspection_file(c.lift_error.file));
+  }
+  build_realisation(s, model_parameters(c, spec));
+  return s;
+}
+
+Setup with_lift_error_seed(const Setup& base, std::uint64_t seed) {
+  Setup s = base;
+  s.resolved.lift_error.spec.seed = seed;
+  if (base.resolved.lift_error.mode == LiftErrorMode::simulated ||
+      base.resolved.lift_error.mode == LiftErrorMode::inspection_sampled) {
+    build_realisation(s, base.system->parameters());
+  }
+  return s;
+}
+
+void require_cuttable(const Setup& s) {
+  if (s.cam.report.refused()) {
+    throw UndercutError(undercut_message(make_cam_geometry(s.resolved.model.cam), s.cam.report));
+  }
+}
+
+}  // namespace coscad
