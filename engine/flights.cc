@@ -8,6 +8,24 @@
 
 namespace coscad {
 
+std::optional<ContactLoss> first_contact_loss(const SimulationResult& r) {
+  const SolverEvent* lift_off = nullptr;
+  bool recontact = false;
+  for (const SolverEvent& e : r.events) {
+    if (e.kind == "lift_off" && (!lift_off || e.time_s < lift_off->time_s)) lift_off = &e;
+    recontact = recontact || e.kind == "recontact";
+  }
+  if (lift_off) return ContactLoss{lift_off->segment, lift_off->cam_angle_deg, true};
+  const double deg = 180.0 / std::numbers::pi;
+  for (const SystemSample& s : r.cycle) {
+    if (s.vertical_force_N <= 0.0) return ContactLoss{s.segment, wrap_angle(s.cam_angle_rad) * deg, false};
+  }
+  if (recontact && !r.cycle.empty()) {
+    return ContactLoss{r.cycle.front().segment, wrap_angle(r.cycle.front().cam_angle_rad) * deg, false};
+  }
+  return std::nullopt;
+}
+
 std::vector<Flight> find_flights(const SimulationResult& r) {
   std::vector<Flight> flights;
   const std::size_t n = r.cycle.size();

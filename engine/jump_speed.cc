@@ -1,13 +1,14 @@
 #include "engine/jump_speed.h"
 
 #include <cmath>
-#include <numbers>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
+#include "engine/flights.h"
 #include "engine/run.h"
+#include "reference/cam_program.h"
 #include "reference/input_error.h"
-#include "reference/lift.h"
 
 namespace coscad {
 namespace {
@@ -16,25 +17,26 @@ constexpr double kMaxSpeedRpm = 1e5;  // the speed_rpm key's upper bound
 constexpr double kMinSpeedRpm = 1.0;
 
 struct Trial {
-  bool jumps;
-  std::size_t segment;
-  double lift_off_deg;
+  bool jumps = false;
+  std::size_t segment = 0;
+  std::string segment_kind;  // of the run's own program
+  double lift_off_deg = 0.0;
 };
 
+// One run, judged by first_contact_loss (engine/flights.h): contact lost
+// anywhere in the reported cycle, whether the solver located the lift-off
+// (RK45, DOP853, CVODE; RK4 between its steps) or only the grid shows it.
 Trial run_at(const Case& base, double rpm, std::size_t& count) {
   Case c = base;
   c.model.speed_rpm = rpm;
   const SimulationResult r = simulate_case(c);
   ++count;
-  const bool jumps = r.criteria.jump_rise.value_or(false) || r.criteria.jump_return.value_or(false);
-  for (const SolverEvent& e : r.events) {
-    if (e.kind == "lift_off") return {jumps, e.segment, e.cam_angle_deg};
-  }
-  // Contact lost without a located lift-off: the first sample with F_v = 0.
-  for (const SystemSample& s : r.cycle) {
-    if (s.vertical_force_N <= 0.0) return {true, s.segment, wrap_angle(s.cam_angle_rad) * 180.0 / std::numbers::pi};
-  }
-  return {jumps, 0, 0.0};
+  const std::optional<ContactLoss> loss = first_contact_loss(r);
+  if (!loss) return {};
+  // The segment's kind from the program the run was built on: a whole-cam
+  // table's segments are found in the table, not listed in the case.
+  const CamProgram program(r.resolved.model.program);
+  return {true, loss->segment, segment_kind_name(program.segments().at(loss->segment).kind), loss->cam_angle_deg};
 }
 
 }  // namespace
@@ -55,7 +57,7 @@ JumpOnset find_jump_onset(const Case& c, double resolution) {
       if (lo <= kMinSpeedRpm) {  // jumps at any speed: the preload cannot hold it
         out.found = true, out.onset_rpm = hi, out.no_jump_rpm = 0.0;
         out.segment = at_hi.segment, out.lift_off_deg = at_hi.lift_off_deg;
-        out.segment_kind = segment_kind_name(c.model.program.segments[out.segment].kind);
+        out.segment_kind = at_hi.segment_kind;
         return out;
       }
       lo = std::max(kMinSpeedRpm, lo / 1.1);
@@ -81,7 +83,7 @@ JumpOnset find_jump_onset(const Case& c, double resolution) {
   out.no_jump_rpm = lo;
   out.segment = at_hi.segment;
   out.lift_off_deg = at_hi.lift_off_deg;
-  out.segment_kind = segment_kind_name(c.model.program.segments[out.segment].kind);
+  out.segment_kind = at_hi.segment_kind;
   return out;
 }
 

@@ -1,5 +1,7 @@
 // Jump onset: the lowest cam speed at which the follower loses
-// contact in the reported cycle, by bracketing and bisection on speed_rpm.
+// contact in the reported cycle, on any segment (first_contact_loss,
+// engine/flights.h; docs/model.md section 12, "The run jumps"), by
+// bracketing and bisection on speed_rpm.
 // From the case's speed the bracket grows by 10 % per try (down if that
 // speed already jumps, up otherwise), then bisection narrows it to the
 // resolution; the onset is the slowest speed found to jump. Assumes the
@@ -20,7 +22,7 @@ struct JumpOnset {
   double onset_rpm = 0.0;           // slowest speed seen to jump
   double no_jump_rpm = 0.0;         // fastest speed seen not to jump, just below
   std::size_t segment = 0;          // segment of the first lift-off at the onset (0-based)
-  std::string segment_kind;         // rise, return or dwell
+  std::string segment_kind;         // rise, return or dwell, of the run's program
   double lift_off_deg = 0.0;        // its cam angle
   std::size_t simulations = 0;
 };

@@ -4,10 +4,14 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <optional>
 
 #include "engine/case_keys.h"
 #include "engine/flights.h"
+#include "engine/jump_speed.h"
+#include "engine/lift_table_file.h"
 #include "engine/run.h"
+#include "reference/cam_program.h"
 
 using namespace coscad;
 
@@ -87,4 +91,99 @@ TEST_CASE("no flight while the follower keeps contact", "[flights]") {
   const SimulationResult r = run_at("1500");
   CHECK(count(r, "lift_off") == 0);
   CHECK(r.flights.empty());
+}
+
+// The one definition of a jump (first_contact_loss, docs/model.md section
+// 12, "The run jumps"): simple harmonic motion rings the follower off the
+// cam on the dwell after the return (its acceleration steps to zero at the
+// return's end, 330 deg) from about 1650 rpm, while the return itself keeps
+// contact up to about 1900 rpm. At 1750 rpm the only lift-offs are on that
+// dwell, so the rise and return criteria say no jump, and jump-speed used
+// to say "no jump" when the solver located the lift-off but "jump" when
+// only the grid showed it.
+namespace {
+SimulationResult simple_harmonic_at(const char* speed, const char* method) {
+  Case c;
+  apply_assignment(c, "program.motion=simple_harmonic");
+  apply_assignment(c, std::string("speed_rpm=") + speed);
+  apply_assignment(c, std::string("solver.method=") + method);
+  return simulate_case(c);
+}
+
+SegmentKind kind_of(const SimulationResult& r, std::size_t segment) {
+  return CamProgram(r.resolved.model.program).segments().at(segment).kind;
+}
+}  // namespace
+
+TEST_CASE("a lift-off on a dwell alone: the run jumps, by located events and by the grid alike", "[flights][jump]") {
+  std::optional<ContactLoss> by_method[2];
+  const char* methods[] = {"rk4", "rk45"};  // events between RK4's steps; located by RK45
+  for (int m = 0; m < 2; ++m) {
+    INFO("solver " << methods[m]);
+    const SimulationResult r = simple_harmonic_at("1750", methods[m]);
+    // The case: lift-offs, all of them on a dwell; the criteria see none.
+    REQUIRE(count(r, "lift_off") >= 1);
+    for (const SolverEvent& e : r.events) {
+      if (e.kind == "lift_off") CHECK(kind_of(r, e.segment) == SegmentKind::dwell);
+    }
+    CHECK_FALSE(r.criteria.jump_rise.value_or(false));
+    CHECK_FALSE(r.criteria.jump_return.value_or(false));
+
+    const std::optional<ContactLoss> loss = first_contact_loss(r);
+    REQUIRE(loss);
+    CHECK(loss->located);
+    CHECK(kind_of(r, loss->segment) == SegmentKind::dwell);
+    CHECK(loss->cam_angle_deg > 330.0);
+    CHECK(loss->cam_angle_deg < 335.0);
+
+    // The same run with its events ignored: the grid alone (the first
+    // flight lasts about 0.7 deg, seven grid steps) gives the same verdict
+    // on the same segment, within a grid step of the located lift-off.
+    SimulationResult grid_only = r;
+    grid_only.events.clear();
+    const std::optional<ContactLoss> by_grid = first_contact_loss(grid_only);
+    REQUIRE(by_grid);
+    CHECK_FALSE(by_grid->located);
+    CHECK(by_grid->segment == loss->segment);
+    CHECK(by_grid->cam_angle_deg >= loss->cam_angle_deg);
+    CHECK(by_grid->cam_angle_deg - loss->cam_angle_deg < kGridDeg);
+    by_method[m] = loss;
+  }
+  REQUIRE(by_method[0]);
+  REQUIRE(by_method[1]);
+  CHECK(by_method[0]->segment == by_method[1]->segment);
+  CHECK(std::abs(by_method[0]->cam_angle_deg - by_method[1]->cam_angle_deg) < kGridDeg);
+}
+
+TEST_CASE("below the ringing's onset the run keeps contact, by either solver", "[flights][jump]") {
+  for (const char* method : {"rk4", "rk45"}) {
+    INFO("solver " << method);
+    const SimulationResult r = simple_harmonic_at("1600", method);
+    CHECK(count(r, "lift_off") == 0);
+    CHECK_FALSE(first_contact_loss(r));
+  }
+}
+
+TEST_CASE("jump-speed names the segment kind of a whole-cam table's found segments", "[flights][jump]") {
+  // No segments are given: CamProgram finds them in the table (dwell 0-60,
+  // rise, return from the nose at 180, dwell from 300), so the kind must
+  // come from the run's program. The case still carries the basic data's
+  // D-R-D-R-D list (not given, not used), whose third segment is a dwell.
+  Case c;
+  apply_assignment(c, "program.motion=table");
+  apply_assignment(c, std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv");
+  REQUIRE_FALSE(c.model.program.segments_given);
+  const JumpOnset j = find_jump_onset(c, 5.0);
+  REQUIRE(j.found);
+  load_case_tables(c);
+  const CamProgram program(c.model.program);
+  REQUIRE(program.segments().size() == 4);
+  REQUIRE(j.segment < program.segments().size());
+  CHECK(j.segment == 2);
+  CHECK(j.segment_kind == segment_kind_name(program.segments()[j.segment].kind));
+  // It lifts off after the nose (180 deg), where the return decelerates.
+  CHECK(j.segment_kind == std::string("return"));
+  CHECK(j.lift_off_deg > 180.0);
+  CHECK(j.lift_off_deg < 300.0);
+  CHECK(j.onset_rpm - j.no_jump_rpm <= 5.0);
 }
