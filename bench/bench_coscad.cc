@@ -18,10 +18,15 @@
 //                        The *_cvode_dq runs use CVODE's own difference
 //                        quotient instead of the mode-frozen Jacobian.
 //   montecarlo/<n>       n lift-error realisations of the basic case, every core
+//   simulate_vs_rhs      the basic case's simulate_case over 43,200 bare
+//                        right-hand sides timed in the same run (counter
+//                        rhs_multiple; target <= 1.5)
 // The RK4 overhead over bare right-hand sides is cycle/rk4 (per cycle) over
 // rk4_bare_rhs.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -86,6 +91,39 @@ void cycle(benchmark::State& state, const char* method) {
 BENCHMARK_CAPTURE(cycle, rk4, "rk4")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(cycle, rk45, "rk45")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(cycle, cvode, "cvode")->Unit(benchmark::kMillisecond);
+
+// The basic case's whole simulate (RK4, 0.1 degree, three cycles: 43,200
+// right-hand sides, the resolution step, the cam check, the recorder and
+// the criteria) as a multiple of 43,200 bare right-hand sides timed in the
+// same process: counter rhs_multiple. The setup issue's target is at most
+// 1.5 (docs/performance.md, "simulate against its right-hand sides").
+void simulate_vs_rhs(benchmark::State& state) {
+  const coscad::Case c;
+  const coscad::CamFollowerSystem sys(coscad::thesis_basic_parameters());
+  std::vector<double> x = sys.initial_state(), dx(sys.size());
+  constexpr int kRhs = 43'200;
+  // The bare evaluations on the rise, as right_hand_side times them; the
+  // best of several rounds, as Google Benchmark's minimum would be.
+  double rhs_s = 1e30;
+  for (int round = 0; round < 20; ++round) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kRhs; ++i) {
+      x[0] = 1.0;
+      sys.rhs(0.0, x, dx);
+      benchmark::DoNotOptimize(dx.data());
+    }
+    rhs_s = std::min(rhs_s, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  double best = 1e30;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(coscad::simulate_case(c).criteria);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  state.counters["rhs_ns"] = rhs_s / kRhs * 1e9;
+  state.counters["rhs_multiple"] = best / rhs_s;
+}
+BENCHMARK(simulate_vs_rhs)->Unit(benchmark::kMillisecond);
 
 void seven_motion_table(benchmark::State& state) {
   for (auto _ : state) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "engine/run.h"
 #include "reference/lift.h"
 
 namespace coscad {

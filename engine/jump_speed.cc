@@ -35,8 +35,7 @@ Trial run_at(const Case& base, double rpm, std::size_t& count) {
   if (!loss) return {};
   // The segment's kind from the program the run was built on: a whole-cam
   // table's segments are found in the table, not listed in the case.
-  const CamProgram program(r.resolved.model.program);
-  return {true, loss->segment, segment_kind_name(program.segments().at(loss->segment).kind), loss->cam_angle_deg};
+  return {true, loss->segment, segment_kind_name(r.program->segments().at(loss->segment).kind), loss->cam_angle_deg};
 }
 
 }  // namespace

@@ -172,11 +172,11 @@ TEST_CASE("jump-speed names the segment kind of a whole-cam table's found segmen
   Case c;
   apply_assignment(c, "program.motion=table");
   apply_assignment(c, std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv");
-  REQUIRE_FALSE(c.model.program.segments_given);
+  REQUIRE_FALSE(c.program_segments_given);
   const JumpOnset j = find_jump_onset(c, 5.0);
   REQUIRE(j.found);
-  load_case_tables(c);
-  const CamProgram program(c.model.program);
+  const Setup setup = resolve(c);
+  const CamProgram& program = *setup.program;
   REQUIRE(program.segments().size() == 4);
   REQUIRE(j.segment < program.segments().size());
   CHECK(j.segment == 2);
