@@ -469,6 +469,9 @@ double solver_rtol_min(SolverMethod m) {
 void check_case(const Case& c) {
   // Every key as a case file would give it: the same ranges and messages.
   for (const KeyDef& d : registry()) {
+    // Every std::uint64_t is a seed (Monte Carlo derives its own); the key's
+    // bound 2^53 is only what a case file's number carries exactly.
+    if (d.key == "lift_error.seed") continue;
     const CaseValue value = d.get(c);
     if (std::holds_alternative<std::string>(value) && d.type != Type::text) continue;  // an unset optional number
     checked(d.key, d.type, d.unit, d.range, d.choices, value);

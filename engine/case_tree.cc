@@ -29,7 +29,7 @@ void apply_segments(Case& c, const CaseNode& list, const std::string& base_dir) 
   const auto* numbers = std::get_if<std::vector<double>>(&list.value);
   const bool empty = list.kind == CaseNode::Kind::value && numbers && numbers->empty();  // segment = []
   if (list.kind != CaseNode::Kind::list && !empty) {
-    throw_input_error(list.where + ": program.segment", "a list of segment tables ([[program.segment]])",
+    throw_input_error(list.where + ": program.segment", "[[program.segment]] tables",
                       "a single value");
   }
   c.model.program.segments.clear();
@@ -37,7 +37,7 @@ void apply_segments(Case& c, const CaseNode& list, const std::string& base_dir) 
   for (std::size_t index = 0; index < list.items.size(); ++index) {
     const CaseNode& element = list.items[index];
     const std::string at = element.where + ": program.segment[" + std::to_string(index + 1) + "]";
-    if (element.kind != CaseNode::Kind::table) throw_input_error(at, "a segment table", "a non-table element");
+    if (element.kind != CaseNode::Kind::table) throw_input_error(at, "[[program.segment]] tables", "a non-table element");
     if (element.entries.empty()) throw_input_error(at, "kind and end_deg", "an empty table");
     for (const auto& [field, value] : element.entries) {
       CaseValue v = scalar(value, "program.segment." + field);

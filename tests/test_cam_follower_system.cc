@@ -465,3 +465,56 @@ TEST_CASE("the right-hand side in a frozen mode is the right-hand side in its ow
     CHECK(frozen[n + 1] > dx[n + 1]);  // the shaft pulled back towards the roller by a negative F_v
   }
 }
+
+TEST_CASE("steps of the work load are breaks the adaptive solvers restart at", "[model][work_load]") {
+  // The basic cycloidal program has no acceleration steps: without a load
+  // step there is no break event at all.
+  CamFollowerParameters p = thesis_basic_parameters();
+  CHECK(CamFollowerSystem(p).count() == 2);
+  // A load of its own on the upper dwell (segment 3, 150-210 deg) steps at
+  // both of its ends; g2 changes sign across each.
+  p.program.segments[2].work_load_N = 150.0;
+  const CamFollowerSystem sys(p);
+  REQUIRE(sys.count() == 3);
+  std::vector<double> x = sys.initial_state(), g(3);
+  auto g2_at = [&](double deg) {
+    x[0] = deg * std::numbers::pi / 180.0;
+    sys.values(0.0, x, g);
+    return g[CamFollowerSystem::kLiftDiscontinuityEvent];
+  };
+  constexpr double kAside = 0.01;  // deg either side of a break
+  for (double end : {150.0, 210.0}) {
+    INFO("break at " << end << " deg");
+    CHECK(g2_at(end - kAside) * g2_at(end + kAside) < 0.0);
+  }
+  CHECK(g2_at(100.0) * g2_at(140.0) > 0.0);  // no break inside the rise
+  // A work-load table: its rows are kinks, one break each.
+  CamFollowerParameters table = thesis_basic_parameters();
+  table.follower.work_load_table_deg = {0.0, 90.0, 180.0, 270.0};
+  table.follower.work_load_table_N = {0.0, 40.0, 0.0, -40.0};
+  const CamFollowerSystem kinked(table);
+  REQUIRE(kinked.count() == 3);
+}
+
+TEST_CASE("a work-load step case converges with the tolerance", "[model][work_load][solvers]") {
+  // DOP853 and RK45 against a run at rtol 1e-13 on the largest upper-dwell
+  // contact force, where the load steps: with the steps restarted the error
+  // falls at least a hundredfold over three decades of rtol (measured
+  // 2000-fold for DOP853, 200-fold for RK45).
+  constexpr double kLeastGain = 100.0;
+  for (const char* method : {"dop853", "rk45"}) {
+    INFO(method);
+    auto force = [&](const char* rtol) {
+      Case c;
+      for (std::string s : {std::string("solver.method=") + method, std::string("solver.rtol=") + rtol,
+                            std::string("solver.atol=1e-14"), std::string("program.segment.3.work_load_N=150"),
+                            std::string("cycles=1")}) {
+        apply_assignment(c, s);
+      }
+      return *simulate_case(c).criteria.contact_force_upper_dwell_max_N;
+    };
+    const double reference = force("1e-13");
+    const double coarse = std::abs(force("1e-7") - reference), fine = std::abs(force("1e-10") - reference);
+    CHECK(fine * kLeastGain <= coarse);
+  }
+}

@@ -113,9 +113,9 @@ void check_draws(std::uint64_t seed, int draws) {
     // A step beyond RK4's stability on the stiffest mode is warned about.
     Case coarse = d.c;
     apply_assignment(coarse, "solver.step_deg=2");
+    apply_assignment(coarse, "solver.output_step_deg=2");
     CHECK_FALSE(rk4_stability_warning(resolve(coarse)).empty());
     // Run anyway, it diverges: a SolverFailure with the last good state.
-    apply_assignment(coarse, "solver.output_step_deg=2");
     CHECK_THROWS_AS(simulate_case(coarse), SolverFailure);
     CHECK_THROWS_WITH(simulate_case(coarse), Catch::Contains("last good state"));
 

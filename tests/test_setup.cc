@@ -122,8 +122,8 @@ TEST_CASE("each lift table is fitted once per simulate and not again per realisa
   apply_assignment(c, "program.motion=table");
   apply_assignment(c, "program.table_file=" + kValveTable);
   apply_assignment(c, "cycles=1");
+  apply_assignment(c, "solver.method=rk45");
   apply_assignment(c, "solver.output_step_deg=1");
-  apply_assignment(c, "solver.step_deg=0.5");
   // The fits one program of this case makes.
   const std::size_t before_program = table_fit_count();
   (void)resolve(c);
