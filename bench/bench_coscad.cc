@@ -18,6 +18,12 @@
 //                        The *_cvode_dq runs use CVODE's own difference
 //                        quotient instead of the mode-frozen Jacobian.
 //   montecarlo/<n>       n lift-error realisations of the basic case, every core
+//   cam_geometry/<lift>  the cuttable-cam scan simulate runs first
+//                        (analyse_cam_geometry) on the basic case's ideal
+//                        program or one machined lift (lift_error.mode =
+//                        simulated); counter points: lift evaluations.
+//                        cam_geometry_exhaustive/<lift>: the every-0.01-degree
+//                        reference scan it replaces
 // The RK4 overhead over bare right-hand sides is cycle/rk4 (per cycle) over
 // rk4_bare_rhs.
 #include <benchmark/benchmark.h>
@@ -33,6 +39,7 @@
 #include "engine/run.h"
 #include "solvers/cvode_integrator.h"
 #include "reference/cam_follower_system.h"
+#include "reference/cam_geometry.h"
 #include "reference/motion/motion_law.h"
 
 namespace {
@@ -158,6 +165,28 @@ void montecarlo(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(coscad::montecarlo_samples(c, o));
 }
 BENCHMARK(montecarlo)->Arg(200)->Arg(1000)->Unit(benchmark::kSecond)->Iterations(1);
+
+void cam_geometry_scan(benchmark::State& state, bool machined, bool exhaustive) {
+  coscad::Case c;
+  if (machined) coscad::apply_assignment(c, "lift_error.mode=simulated");
+  const coscad::CamProgram program(c.model.program);
+  const coscad::CamGeometry g = coscad::make_cam_geometry(c.model.cam);
+  const coscad::Excitation excitation = coscad::build_excitation(c);
+  const coscad::LiftProfile& lift = excitation.lift ? *excitation.lift : program;
+  coscad::CamGeometryReport r;
+  for (auto _ : state) {
+    r = exhaustive ? coscad::analyse_cam_geometry_exhaustive(g, lift, program)
+                   : coscad::analyse_cam_geometry(g, lift, program);
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["points"] = static_cast<double>(r.points_evaluated);
+}
+void cam_geometry(benchmark::State& state, bool machined) { cam_geometry_scan(state, machined, false); }
+void cam_geometry_exhaustive(benchmark::State& state, bool machined) { cam_geometry_scan(state, machined, true); }
+BENCHMARK_CAPTURE(cam_geometry, ideal, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(cam_geometry, machined, true)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(cam_geometry_exhaustive, ideal, false)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(cam_geometry_exhaustive, machined, true)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -1,6 +1,9 @@
 #include "reference/cam_geometry.h"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <limits>
 #include <numbers>
 
 namespace coscad {
@@ -18,8 +21,8 @@ std::string deg(double degrees) { return format_number(std::round(degrees * 100.
 
 }  // namespace
 
-CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& lift, const CamProgram& program,
-                                       double step_deg) {
+CamGeometryReport analyse_cam_geometry_exhaustive(const CamGeometry& g, const LiftProfile& lift,
+                                                  const CamProgram& program, double step_deg) {
   CamGeometryReport r;
   const double to_deg = 180.0 / std::numbers::pi;
   r.base_circle_pressure_deg = 0.0 - std::asin(g.offset_m / (g.base_radius_m + g.roller_radius_m)) * to_deg;  // +0 at e = 0
@@ -51,6 +54,372 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
       else r.undercut = true;
     } else {
       keep_min(r.surface_concave_min_m, g.roller_radius_m - rho, angle);
+    }
+  }
+  r.points_evaluated = static_cast<std::size_t>(n);
+  return r;
+}
+
+namespace {
+
+// The quantities the fast scan ranks, each as a value to minimise on a
+// domain (NaN outside it): the value the exhaustive scan keeps, or a
+// function of the lift that orders the same way.
+enum Tracked : int {
+  kRisePressure,    // -(s' - e) / (y0 + s) on the rises: atan2 is increasing in the ratio
+  kReturnPressure,  // (s' - e) / (y0 + s) on the returns
+  kPitchConvex,     // rho where 0 < rho < inf: the exhaustive value itself
+  kSurfaceConvex,   // rho - R_r where R_r < rho < inf: itself
+  kSurfaceConcave,  // R_r - rho where rho < 0: itself
+  kTracked
+};
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kToDeg = 180.0 / std::numbers::pi;
+
+// The rate of the surface point's polar angle psi about the cam axis,
+// d psi / d theta, from s, s', s'' alone. The surface point is S = P - R_r n
+// (P the pitch point, n its outward unit normal) and, as for any offset
+// curve, S' = (1 - R_r / rho) P'; in the frame turned to theta = 0,
+// P = (e, y) and P' = (y, p), so S x P' = R_r |P'| - (y^2 - e p) and
+//   x S_y' - y S_x' = S x S' = (1 - R_r / rho) (R_r sqrt(y^2 + p^2) - (y^2 - e p)),
+//   |S|^2 = y^2 + e^2 + R_r^2 - 2 R_r (y^2 - e p) / sqrt(y^2 + p^2),
+// with y = y0 + s, p = s' - e, 1 / rho = denominator / numerator of
+// pitch_point (no division by zero where the pitch curve is straight). It is
+// -1 on a base circle and turns non-negative where the surface stops
+// running clockwise about the axis: where the offset curve folds
+// (0 < rho < R_r) or passes the axis the wrong way.
+double polar_rate(const CamGeometry& g, const LiftValues& l) {
+  const double y = g.y0_m + l.s;
+  const double p = l.ds - g.offset_m;
+  const double r2 = y * y + p * p;
+  const double root = std::sqrt(r2);
+  const double numerator = r2 * root;
+  const double denominator = y * y + p * (2.0 * l.ds - g.offset_m) - y * l.d2s;
+  const double radial = y * y - g.offset_m * p;
+  const double cross = (1.0 - g.roller_radius_m * denominator / numerator) * (g.roller_radius_m * root - radial);
+  const double s2 = y * y + g.offset_m * g.offset_m + g.roller_radius_m * g.roller_radius_m -
+                    2.0 * g.roller_radius_m * radial / root;
+  return cross / s2;
+}
+
+// Samples of one level of the scan: grid indices k (ascending, every
+// `spacing` within a run; a run may reach one spacing past 0 or n for its
+// neighbours, read periodically) and the tracked values there.
+struct Samples {
+  int spacing = 1;
+  std::vector<int> k;
+  std::vector<double> f[kTracked];
+  std::vector<double> turn;  // -(d psi / d theta); the first level only
+};
+
+// The lowest value the cell between samples i and i + 1 (one spacing
+// apart) could reach, estimated from the samples around it; NaN if neither
+// end is in the domain.
+//
+// A smooth cell (both ends and their outer neighbours in the domain, no
+// known break inside) gets the larger second difference at its two ends as
+// the dip below its lower end: for a quadratic the dip is at most an eighth
+// of it, for a kink (a V: a knot of a cubic spline, a jerk step of a law)
+// inside the cell at most half of it. A cell with a break (a segment end, an
+// acceleration step: the value may jump or start a new slope inside), a
+// domain edge or a missing neighbour adds twice the largest first difference
+// of it and its two neighbours: a linear run into the cell from either side
+// over two cell widths. A domain that comes and goes twice within the four
+// samples about the cell, or an end without neighbours, gives -infinity:
+// the cell is not resolved at this spacing and is refined.
+double lowest_in_cell(const Samples& s, const std::vector<double>& f, std::size_t i, bool has_break) {
+  const std::size_t size = s.k.size();
+  auto adjacent = [&](std::size_t a) {  // samples a and a + 1 one spacing apart
+    return a + 1 < size && s.k[a + 1] - s.k[a] == s.spacing;
+  };
+  auto in = [](double v) { return !std::isnan(v); };
+  const double a = f[i], b = f[i + 1];
+  if (!in(a) && !in(b)) return kNaN;
+  const bool left = i > 0 && adjacent(i - 1), right = adjacent(i + 1);
+  const double l = left ? f[i - 1] : kNaN, r = right ? f[i + 2] : kNaN;
+  const bool inside = in(a) && in(b);
+  if (inside && in(l) && in(r) && !has_break) {
+    return std::min(a, b) - std::max(std::abs(l - 2.0 * a + b), std::abs(a - 2.0 * b + r));
+  }
+  int flips = (in(a) != in(b)) ? 1 : 0;
+  if (left) flips += in(l) != in(a);
+  if (right) flips += in(b) != in(r);
+  if (flips >= 2) return -std::numeric_limits<double>::infinity();
+  double curvature = 0.0, slope = 0.0;
+  bool known = false;
+  if (in(l) && in(a) && in(b)) curvature = std::max(curvature, std::abs(l - 2.0 * a + b)), known = true;
+  if (in(a) && in(b) && in(r)) curvature = std::max(curvature, std::abs(a - 2.0 * b + r)), known = true;
+  if (in(l) && in(a)) slope = std::max(slope, std::abs(a - l)), known = true;
+  if (inside) slope = std::max(slope, std::abs(b - a)), known = true;
+  if (in(b) && in(r)) slope = std::max(slope, std::abs(r - b)), known = true;
+  if (!known) return -std::numeric_limits<double>::infinity();
+  const double lower_end = !in(a) ? b : (!in(b) ? a : std::min(a, b));
+  return lower_end - (curvature + 2.0 * slope);
+}
+
+// Marks (in `marked`, one entry per sample: the cell from it to the next)
+// the cells of one tracked quantity to refine: every cell that could hold a
+// value below the level's best B (plus `slack` of it), and, so that the
+// first occurrence wins as in the exhaustive scan, the two cells about the
+// first sample attaining B and every earlier cell that could reach B
+// itself. A later cell whose ends and estimate sit exactly at B (a dwell of
+// the ideal program: one value to the bit) holds no better value.
+void mark_cells(const Samples& s, const std::vector<double>& f, int n, const std::vector<char>& breaks,
+                const std::vector<char>& forced, double relative_slack, std::vector<char>& marked) {
+  const std::size_t size = s.k.size();
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t first_best = size;
+  for (std::size_t i = 0; i < size; ++i) {
+    if (s.k[i] < 0 || s.k[i] >= n) continue;
+    if (f[i] < best) {  // false for NaN
+      best = f[i];
+      first_best = i;
+    }
+  }
+  const double threshold = best + relative_slack * std::abs(best);
+  for (std::size_t i = 0; i + 1 < size; ++i) {
+    if (s.k[i] < 0 || s.k[i] >= n || s.k[i + 1] - s.k[i] != s.spacing) continue;
+    if (forced[i]) {
+      marked[i] = 1;
+      continue;
+    }
+    if (first_best == size || marked[i]) continue;
+    const double low = lowest_in_cell(s, f, i, breaks[i] != 0);
+    if (i < first_best ? low <= threshold : low < threshold) marked[i] = 1;  // false for NaN
+  }
+  if (first_best == size) return;
+  if (first_best > 0 && s.k[first_best - 1] >= 0 && s.k[first_best] - s.k[first_best - 1] == s.spacing) {
+    marked[first_best - 1] = 1;
+  }
+  if (first_best + 1 < size && s.k[first_best + 1] - s.k[first_best] == s.spacing) marked[first_best] = 1;
+}
+
+}  // namespace
+
+// How it works and why it finds the exhaustive scan's points: the comments
+// on lowest_in_cell and mark_cells, and docs/geometry.md, "How the scan
+// works".
+CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& lift, const CamProgram& program,
+                                       double step_deg) {
+  const double to_deg = kToDeg;
+  const int n = static_cast<int>(std::lround(360.0 / step_deg));
+  // The spacings of the levels, in grid points: kGeometryCoarseStepDeg, then
+  // a tenth of it where that divides, then every grid point. The coarse
+  // spacing divides n.
+  int m = static_cast<int>(std::lround(kGeometryCoarseStepDeg / step_deg));
+  while (m >= 3 && n % m != 0) --m;
+  if (m < 3 || n / m < 8) return analyse_cam_geometry_exhaustive(g, lift, program, step_deg);
+  std::vector<int> spacings{m};
+  for (int sub : {10, 5, 2}) {
+    if (m % sub == 0 && m / sub > 1) {
+      spacings.push_back(m / sub);
+      break;
+    }
+  }
+  spacings.push_back(1);
+
+  CamGeometryReport r;
+  r.base_circle_pressure_deg = 0.0 - std::asin(g.offset_m / (g.base_radius_m + g.roller_radius_m)) * to_deg;
+  const std::vector<Segment>& segments = program.segments();
+  auto wrapped = [n](int k) { return ((k % n) + n) % n; };
+  auto theta_of = [&](int k) { return (wrapped(k) * step_deg) / to_deg; };  // as the exhaustive scan's
+
+  // Known breaks, in grid points: segment ends and the lift's acceleration
+  // steps; and the strokes, for the narrow-stroke rule.
+  std::vector<double> break_at;
+  for (const Segment& s : segments) break_at.push_back(s.start_rad * to_deg / step_deg);
+  for (double theta : lift.acceleration_discontinuities()) break_at.push_back(wrap_angle(theta) * to_deg / step_deg);
+
+  // Evaluates the samples' values (the turn rate too on the first level).
+  auto evaluate = [&](Samples& s, bool with_turn) {
+    const std::size_t size = s.k.size();
+    for (auto& v : s.f) v.assign(size, kNaN);
+    if (with_turn) s.turn.assign(size, kNaN);
+    for (std::size_t i = 0; i < size; ++i) {
+      const double theta = theta_of(s.k[i]);
+      const LiftValues l = lift.at(theta);
+      ++r.points_evaluated;
+      const SegmentKind kind = segments[program.segment_index(theta)].kind;
+      const PitchPoint pp = pitch_point(g, l);
+      if (kind == SegmentKind::rise) s.f[kRisePressure][i] = -(pp.p / pp.y);
+      if (kind == SegmentKind::fall) s.f[kReturnPressure][i] = pp.p / pp.y;
+      const double rho = pp.radius;
+      if (std::isfinite(rho)) {
+        if (rho > 0.0) {
+          s.f[kPitchConvex][i] = rho;
+          if (rho > g.roller_radius_m) s.f[kSurfaceConvex][i] = rho - g.roller_radius_m;
+        } else {
+          s.f[kSurfaceConcave][i] = g.roller_radius_m - rho;
+        }
+      }
+      if (with_turn) s.turn[i] = -polar_rate(g, l);
+    }
+  };
+  // Per cell (sample i to i + 1): a known break inside or at an end; a
+  // stroke narrower than three cells overlapping it (its pressure angle may
+  // hide between samples: refined whole).
+  auto cell_flags = [&](const Samples& s, std::vector<char>& breaks, std::vector<char>& narrow_rise,
+                        std::vector<char>& narrow_return) {
+    const std::size_t size = s.k.size();
+    breaks.assign(size, 0);
+    narrow_rise.assign(size, 0);
+    narrow_return.assign(size, 0);
+    if (size < 2) return;
+    const double width = s.spacing;
+    // The cells from the first whose end reaches `from` to the last whose
+    // start is at most `to`.
+    auto flag = [&](double from, double to, std::vector<char>& flags) {
+      std::size_t i = static_cast<std::size_t>(
+          std::lower_bound(s.k.begin(), s.k.end(), from, [](int k, double x) { return k < x; }) - s.k.begin());
+      i = i > 0 ? i - 1 : 0;
+      for (; i + 1 < size && s.k[i] <= to; ++i) {
+        if (s.k[i + 1] >= from) flags[i] = 1;
+      }
+    };
+    for (double x : break_at) {
+      for (double shifted : {x - n, x, x + n}) flag(shifted - 1e-6, shifted + 1e-6, breaks);
+    }
+    for (const Segment& seg : segments) {
+      if (seg.kind == SegmentKind::dwell) continue;
+      const double start = seg.start_rad * to_deg / step_deg, end = seg.end_rad * to_deg / step_deg;
+      if (end - start >= 3.0 * width) continue;
+      for (double shift : {-static_cast<double>(n), 0.0, static_cast<double>(n)}) {
+        flag(start + shift - width, end + shift + width, seg.kind == SegmentKind::rise ? narrow_rise : narrow_return);
+      }
+    }
+  };
+
+  // The first level: every m-th grid point round the cam, one spacing past
+  // each end for the neighbours.
+  Samples level;
+  level.spacing = m;
+  for (int k = -m; k <= n + m; k += m) level.k.push_back(k);
+  {
+    // Evaluate 0 .. n - m once; the three points past the ends are copies.
+    Samples core;
+    core.spacing = m;
+    for (int k = 0; k < n; k += m) core.k.push_back(k);
+    evaluate(core, true);
+    const std::size_t count = core.k.size();
+    auto copy = [&](const std::vector<double>& from, std::vector<double>& to) {
+      to.resize(count + 3);
+      to[0] = from[count - 1];
+      for (std::size_t i = 0; i < count; ++i) to[i + 1] = from[i];
+      to[count + 1] = from[0];
+      to[count + 2] = from[1];
+    };
+    for (int q = 0; q < kTracked; ++q) copy(core.f[q], level.f[q]);
+    copy(core.turn, level.turn);
+  }
+
+  // The polar angle's cells: where d psi / d theta could come within 1e-6
+  // of zero (about -1 on a cam that is star-shaped about its axis).
+  std::vector<char> turn_cells(level.k.size(), 0);
+  std::vector<char> breaks, narrow_rise, narrow_return, none;
+  cell_flags(level, breaks, narrow_rise, narrow_return);
+  for (std::size_t i = 0; i + 1 < level.k.size(); ++i) {
+    if (level.k[i] < 0 || level.k[i] >= n) continue;
+    const double low = lowest_in_cell(level, level.turn, i, breaks[i] != 0);
+    if (!(low > 1e-6)) turn_cells[i] = 1;
+  }
+  const Samples first_level = level;
+
+  // Each level: mark the cells that could hold a better value, sample them
+  // at the next spacing (one more sample past each end), down to every grid
+  // point. The pressure angles are ranked on the ratio: two grid points
+  // whose ratios are a few units in the last place apart may rank the other
+  // way in atan2, so their cells are kept within 1e-12.
+  std::vector<int> exact_pressure, exact_radius;
+  for (std::size_t li = 1; li < spacings.size(); ++li) {
+    if (li > 1) cell_flags(level, breaks, narrow_rise, narrow_return);
+    none.assign(level.k.size(), 0);
+    std::vector<char> pressure(level.k.size(), 0), radius(level.k.size(), 0);
+    mark_cells(level, level.f[kRisePressure], n, breaks, narrow_rise, 1e-12, pressure);
+    mark_cells(level, level.f[kReturnPressure], n, breaks, narrow_return, 1e-12, pressure);
+    mark_cells(level, level.f[kPitchConvex], n, breaks, none, 0.0, radius);
+    mark_cells(level, level.f[kSurfaceConvex], n, breaks, none, 0.0, radius);
+    mark_cells(level, level.f[kSurfaceConcave], n, breaks, none, 0.0, radius);
+    const int next = spacings[li];
+    if (next == 1) {
+      for (std::size_t i = 0; i < level.k.size(); ++i) {
+        if (!pressure[i] && !radius[i]) continue;
+        for (int k = level.k[i]; k <= level.k[i + 1]; ++k) {
+          if (k < 0) continue;
+          if (k >= n) break;
+          (pressure[i] ? exact_pressure : exact_radius).push_back(k);
+        }
+      }
+      break;
+    }
+    Samples finer;
+    finer.spacing = next;
+    for (std::size_t i = 0; i < level.k.size(); ++i) {
+      if (!pressure[i] && !radius[i]) continue;
+      for (int k = level.k[i] - next; k <= level.k[i + 1] + next; k += next) finer.k.push_back(k);
+    }
+    std::sort(finer.k.begin(), finer.k.end());
+    finer.k.erase(std::unique(finer.k.begin(), finer.k.end()), finer.k.end());
+    evaluate(finer, false);
+    level = std::move(finer);
+  }
+
+  // Every grid point of the last marked cells, in the exhaustive scan's
+  // order, with its expressions and keep_min / keep_max.
+  std::sort(exact_pressure.begin(), exact_pressure.end());
+  exact_pressure.erase(std::unique(exact_pressure.begin(), exact_pressure.end()), exact_pressure.end());
+  std::vector<int> exact;
+  std::sort(exact_radius.begin(), exact_radius.end());
+  std::set_union(exact_pressure.begin(), exact_pressure.end(), exact_radius.begin(), exact_radius.end(),
+                 std::back_inserter(exact));
+  exact.erase(std::unique(exact.begin(), exact.end()), exact.end());
+  std::size_t next_pressure = 0;
+  for (int k : exact) {
+    while (next_pressure < exact_pressure.size() && exact_pressure[next_pressure] < k) ++next_pressure;
+    const bool with_pressure = next_pressure < exact_pressure.size() && exact_pressure[next_pressure] == k;
+    const double angle = k * step_deg;
+    const double theta = angle / to_deg;
+    const LiftValues l = lift.at(theta);
+    ++r.points_evaluated;
+    if (with_pressure) {
+      const SegmentKind kind = segments[program.segment_index(theta)].kind;
+      const double phi = pressure_angle(g, l) * to_deg;
+      if (kind == SegmentKind::rise) keep_max(r.rise_pressure_max_deg, phi, angle);
+      if (kind == SegmentKind::fall) keep_min(r.return_pressure_min_deg, phi, angle);
+    }
+    const double rho = pitch_curvature_radius(g, l);
+    if (!std::isfinite(rho)) continue;
+    if (rho > 0.0) {
+      keep_min(r.pitch_convex_min_m, rho, angle);
+      if (rho > g.roller_radius_m) keep_min(r.surface_convex_min_m, rho - g.roller_radius_m, angle);
+    } else {
+      keep_min(r.surface_concave_min_m, g.roller_radius_m - rho, angle);
+    }
+  }
+  // 0 < rho <= R_r somewhere exactly when the smallest positive rho is.
+  r.undercut = r.pitch_convex_min_m && !(r.pitch_convex_min_m->value > g.roller_radius_m);
+
+  // The polar angle in the marked cells, in order, up to the first step
+  // that does not fall (k > 0; the step into k compares with k - 1).
+  for (std::size_t i = 0; i + 1 < first_level.k.size() && !r.surface_doubles_back_deg; ++i) {
+    if (!turn_cells[i]) continue;
+    auto polar_at = [&](int k) {
+      const double theta = (k * step_deg) / to_deg;
+      const ProfilePoint p = profile_point(g, theta, lift.at(theta));
+      ++r.points_evaluated;
+      return std::atan2(p.y, p.x);
+    };
+    const int start = first_level.k[i];
+    double previous_polar = polar_at(start);
+    const int end = std::min(first_level.k[i + 1], n - 1);
+    for (int k = start + 1; k <= end; ++k) {
+      const double polar = polar_at(k);
+      const double turn = std::remainder(polar - previous_polar, 2.0 * std::numbers::pi);
+      if (turn >= 0.0) {
+        r.surface_doubles_back_deg = k * step_deg;
+        break;
+      }
+      previous_polar = polar;
     }
   }
   return r;

@@ -17,6 +17,7 @@
 // the offset curve folds on itself).
 #pragma once
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,15 +47,29 @@ struct CamGeometryReport {
   // from the axis meets the surface twice, which the polar mass integrals
   // of A.6 and the profile radius c(theta) of A.7 cannot describe).
   std::optional<double> surface_doubles_back_deg;
+  // Work done: lift evaluations of the scan (coarse points, refined grid
+  // points and the doubles-back check's extra points).
+  std::size_t points_evaluated = 0;
   // The dynamics refuse either (simulate, the studies).
   bool refused() const { return undercut || surface_doubles_back_deg.has_value(); }
 };
 
-// Scanned every `step_deg` of cam angle; strokes are the program's segments.
-// `lift` is what is cut: the program itself or a machined lift.
+// The report of a scan every `step_deg` of cam angle (k step_deg, k = 0 ..
+// 360 / step_deg - 1); strokes are the program's segments. `lift` is what is
+// cut: the program itself or a machined lift.
+//
+// analyse_cam_geometry finds the exhaustive scan's grid points without
+// visiting them all: a coarse scan every kGeometryCoarseStepDeg, then every
+// `step_deg` point of the coarse cells that could hold a better value than
+// the coarse scan's best (docs/geometry.md, "How the scan works").
+// analyse_cam_geometry_exhaustive visits every grid point: the reference the
+// tests compare with, field by field.
 inline constexpr double kGeometryStepDeg = 0.01;
+inline constexpr double kGeometryCoarseStepDeg = 0.5;
 CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& lift, const CamProgram& program,
                                        double step_deg = kGeometryStepDeg);
+CamGeometryReport analyse_cam_geometry_exhaustive(const CamGeometry& g, const LiftProfile& lift,
+                                                  const CamProgram& program, double step_deg = kGeometryStepDeg);
 
 // A cam the dynamics refuse (CamGeometryReport::refused): the message names
 // the cam angle, the pitch radius or base radius, the roller radius and the fix.

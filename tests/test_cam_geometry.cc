@@ -4,14 +4,22 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <algorithm>
 #include <fstream>
 #include <numbers>
+#include <optional>
+#include <random>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <vector>
 
+#include "engine/case_file.h"
 #include "engine/case_keys.h"
+#include "engine/lift_table_file.h"
 #include "engine/run.h"
 #include "reference/cam_geometry.h"
+#include "reference/motion/motion_law.h"
 
 using namespace coscad;
 
@@ -182,4 +190,202 @@ TEST_CASE("the basic cycloidal profile: area, cam mass and curvature of the poin
     ++compared;
   }
   CHECK(compared > 300);
+}
+
+// The fast scan (a coarse scan, then every 0.01 degree point of the cells
+// that could hold a better value) against the exhaustive one, to the bit.
+namespace {
+
+void require_same_report(const CamGeometryReport& fast, const CamGeometryReport& full) {
+  auto same = [](const std::optional<AtAngle>& a, const std::optional<AtAngle>& b, const char* name) {
+    INFO(name);
+    REQUIRE(a.has_value() == b.has_value());
+    if (a) {
+      CHECK(a->value == b->value);
+      CHECK(a->cam_angle_deg == b->cam_angle_deg);
+    }
+  };
+  same(fast.rise_pressure_max_deg, full.rise_pressure_max_deg, "rise_pressure_max_deg");
+  same(fast.return_pressure_min_deg, full.return_pressure_min_deg, "return_pressure_min_deg");
+  CHECK(fast.base_circle_pressure_deg == full.base_circle_pressure_deg);
+  same(fast.pitch_convex_min_m, full.pitch_convex_min_m, "pitch_convex_min_m");
+  same(fast.surface_convex_min_m, full.surface_convex_min_m, "surface_convex_min_m");
+  same(fast.surface_concave_min_m, full.surface_concave_min_m, "surface_concave_min_m");
+  CHECK(fast.undercut == full.undercut);
+  REQUIRE(fast.surface_doubles_back_deg.has_value() == full.surface_doubles_back_deg.has_value());
+  if (fast.surface_doubles_back_deg) CHECK(*fast.surface_doubles_back_deg == *full.surface_doubles_back_deg);
+}
+
+// What the comparisons met: so that a loop that stopped covering undercut,
+// doubled-back, concave or machined cams fails.
+struct Coverage {
+  std::size_t cams = 0, machined = 0, undercut = 0, doubles_back_only = 0, concave = 0;
+  std::size_t most_points = 0;
+};
+
+// The case's cut lift (machined if it has a lift error), both scans, compared.
+void compare_scans(const Case& given, Coverage& coverage) {
+  Case c = given;
+  load_case_tables(c);
+  const CamProgram program(c.model.program);
+  const CamGeometry g = make_cam_geometry(c.model.cam);
+  const Excitation excitation = build_excitation(c);
+  const LiftProfile& lift = excitation.lift ? *excitation.lift : program;
+  const CamGeometryReport fast = analyse_cam_geometry(g, lift, program);
+  const CamGeometryReport full = analyse_cam_geometry_exhaustive(g, lift, program);
+  require_same_report(fast, full);
+  CHECK(full.points_evaluated == 36000);
+  ++coverage.cams;
+  if (excitation.lift) ++coverage.machined;
+  if (full.undercut) ++coverage.undercut;
+  if (full.surface_doubles_back_deg && !full.undercut) ++coverage.doubles_back_only;
+  if (full.surface_concave_min_m) ++coverage.concave;
+  coverage.most_points = std::max(coverage.most_points, fast.points_evaluated);
+}
+
+std::vector<SegmentSpec> program_shape(int shape) {
+  switch (shape) {
+    case 1:  // D-R-R-D
+      return {{SegmentKind::dwell, 60, "", 0}, {SegmentKind::rise, 180, "", 0},
+              {SegmentKind::fall, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}};
+    case 2:  // R-R-R
+      return {{SegmentKind::rise, 120, "", 0}, {SegmentKind::fall, 240, "modified_sine", 0.0127},
+              {SegmentKind::fall, 360, "polynomial_345", 0.0127}};
+    default:  // D-R-D-R-D, the thesis's
+      return {{SegmentKind::dwell, 30, "", 0}, {SegmentKind::rise, 150, "", 0}, {SegmentKind::dwell, 210, "", 0},
+              {SegmentKind::fall, 330, "", 0}, {SegmentKind::dwell, 360, "", 0}};
+  }
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+TEST_CASE("the fast scan finds the exhaustive scan's points: thesis laws, offsets, undercut cams", "[geometry]") {
+  Coverage coverage;
+  std::vector<std::string> motions;
+  for (std::string_view m : thesis_motion_names()) motions.emplace_back(m);
+  for (const std::string& motion : motions) {
+    for (const char* base : {"0.0762", "0.02", "0.01", "0.001"}) {
+      for (const char* offset : {"0", "0.005", "-0.005", "0.012", "-0.012"}) {
+        if (std::string(base) == "0.001" && std::string(offset) != "0") continue;  // |e| < R0
+        INFO(motion << ", base circle " << base << ", offset " << offset);
+        compare_scans(with({"program.motion=" + motion, std::string("cam.base_circle_diameter_m=") + base,
+                            std::string("cam.offset_m=") + offset}),
+                      coverage);
+      }
+    }
+  }
+  INFO("fast cam");
+  compare_scans(fast_cam(), coverage);
+  CHECK(coverage.undercut > 0);
+  CHECK(coverage.doubles_back_only > 0);
+  CHECK(coverage.concave > 0);
+  CHECK(coverage.most_points < 3600);  // a tenth of the exhaustive scan at most
+}
+
+TEST_CASE("the fast scan finds the exhaustive scan's points: programs, tables, machined lifts", "[geometry]") {
+  Coverage coverage;
+  for (int shape : {1, 2}) {
+    for (const char* motion : {"cycloidal", "parabolic", "simple_harmonic", "modified_trapezoidal"}) {
+      Case c = with({std::string("program.motion=") + motion});
+      c.model.program.segments = program_shape(shape);
+      INFO("shape " << shape << ", " << motion);
+      compare_scans(c, coverage);
+      c.lift_error.mode = "simulated";
+      compare_scans(c, coverage);
+    }
+  }
+  // A user polynomial (4-5-6-7) on the thesis program.
+  compare_scans(with({"program.motion=user_polynomial", "program.polynomial_coefficients=0,0,0,0,35,-84,70,-20"}),
+                coverage);
+  for (const char* file : {"thesis_basic.toml", "mixed_program.toml", "inspection_1200rpm.toml"}) {
+    Case c;
+    load_case_file(c, std::string(COSCAD_DATA_DIR) + "/cases/" + file);
+    INFO(file);
+    compare_scans(c, coverage);
+    if (c.lift_error.mode == "none") {
+      c.lift_error.mode = "simulated";
+      compare_scans(c, coverage);
+    }
+  }
+  // The whole-cam valve table, ideal and machined, with a small base circle.
+  for (const char* base : {"0.0762", "0.03"}) {
+    Case c = with({std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv",
+                   "program.motion=table", std::string("cam.base_circle_diameter_m=") + base});
+    INFO("valve cam, base circle " << base);
+    compare_scans(c, coverage);
+    c.lift_error.mode = "simulated";
+    compare_scans(c, coverage);
+  }
+  // Machined lifts: seeds, intervals, smoothing; the basic cam and an
+  // undercut one.
+  for (const char* base : {"0.0762", "0.02"}) {
+    for (const char* interval : {"0.5", "1", "2", "5"}) {
+      for (const char* sm : {"5", "35", "1000"}) {
+        for (int seed = 1; seed <= 3; ++seed) {
+          INFO("base " << base << ", interval " << interval << ", SM " << sm << ", seed " << seed);
+          compare_scans(with({std::string("cam.base_circle_diameter_m=") + base, "lift_error.mode=simulated",
+                              std::string("lift_error.interval_deg=") + interval,
+                              std::string("lift_error.smoothing=") + sm, "lift_error.seed=" + std::to_string(seed)}),
+                        coverage);
+        }
+      }
+    }
+  }
+  CHECK(coverage.machined > 70);
+  CHECK(coverage.undercut > 0);
+  CHECK(coverage.concave > 0);
+}
+
+TEST_CASE("the fast scan finds the exhaustive scan's points: random cams", "[geometry]") {
+  Coverage coverage;
+  std::mt19937_64 rng(20261218);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<std::string> motions;
+  for (std::string_view m : thesis_motion_names()) motions.emplace_back(m);
+  const char* intervals[] = {"0.5", "0.6", "1", "1.2", "1.5", "2", "5", "10"};
+  const char* smoothing[] = {"2", "35", "100", "1000"};
+  for (int i = 0; i < 160; ++i) {
+    const double roller_d = 0.006 + 0.024 * unit(rng);
+    // Base circles from a few mm (undercut, doubled back) to large.
+    const double base_d = 0.002 + 0.09 * unit(rng) * unit(rng);
+    const double r0 = 0.5 * (roller_d + base_d);
+    const double offset = (unit(rng) - 0.5) * 1.2 * r0;
+    const std::string motion = motions[static_cast<std::size_t>(rng() % motions.size())];
+    const double lift = 0.005 + 0.03 * unit(rng);
+    Case c = with({"program.motion=" + motion, "cam.base_circle_diameter_m=" + number(base_d),
+                   "cam.roller_diameter_m=" + number(roller_d), "cam.offset_m=" + number(offset),
+                   "program.lift_m=" + number(lift)});
+    c.model.program.segments = program_shape(static_cast<int>(rng() % 3));
+    for (SegmentSpec& s : c.model.program.segments) {
+      if (s.lift_m != 0.0) s.lift_m = 0.5 * lift;  // R-R-R: two returns of half the lift
+    }
+    if (rng() % 3 != 0) {
+      apply_assignment(c, "lift_error.mode=simulated");
+      apply_assignment(c, "lift_error.seed=" + std::to_string(rng() % 100000));
+      apply_assignment(c, std::string("lift_error.interval_deg=") + intervals[rng() % 8]);
+      apply_assignment(c, std::string("lift_error.smoothing=") + smoothing[rng() % 4]);
+    }
+    INFO("random cam " << i << ": " << motion << ", base " << base_d << ", roller " << roller_d << ", offset "
+                       << offset << ", lift error " << c.lift_error.mode);
+    compare_scans(c, coverage);
+  }
+  CHECK(coverage.machined > 80);
+  CHECK(coverage.undercut > 5);
+  CHECK(coverage.concave > 5);
+}
+
+TEST_CASE("the fast scan of the basic cam evaluates the lift at few points", "[geometry]") {
+  const Case c;
+  const CamProgram program(c.model.program);
+  const CamGeometry g = make_cam_geometry(c.model.cam);
+  const CamGeometryReport fast = analyse_cam_geometry(g, program, program);
+  require_same_report(fast, analyse_cam_geometry_exhaustive(g, program, program));
+  CHECK(fast.points_evaluated <= 2000);
 }
