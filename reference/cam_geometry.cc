@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <limits>
 #include <numbers>
 
@@ -165,34 +164,65 @@ double lowest_in_cell(const Samples& s, const std::vector<double>& f, std::size_
 // first sample attaining B and every earlier cell that could reach B
 // itself. A later cell whose ends and estimate sit exactly at B (a dwell of
 // the ideal program: one value to the bit) holds no better value.
-void mark_cells(const Samples& s, const std::vector<double>& f, int n, const std::vector<char>& breaks,
-                const std::vector<char>& forced, double relative_slack, std::vector<char>& marked) {
+// Per sample of a level: 1 if the cell from it to the next is one of the
+// scan's (starts in 0 .. n - 1, the next sample one spacing on), 2 if both
+// its neighbours are one spacing away (its second difference is known).
+std::vector<unsigned char> sample_layout(const Samples& s, int n) {
   const std::size_t size = s.k.size();
+  std::vector<unsigned char> layout(size, 0);
+  for (std::size_t i = 0; i + 1 < size; ++i) {
+    const bool cell = s.k[i] >= 0 && s.k[i] < n && s.k[i + 1] - s.k[i] == s.spacing;
+    const bool interior = i > 0 && s.k[i] - s.k[i - 1] == s.spacing && s.k[i + 1] - s.k[i] == s.spacing;
+    layout[i] = static_cast<unsigned char>((cell ? 1 : 0) | (interior ? 2 : 0));
+  }
+  return layout;
+}
+
+void mark_cells(const Samples& s, const std::vector<unsigned char>& layout, const std::vector<double>& f, int n,
+                const std::vector<char>& breaks, const std::vector<char>& forced, double relative_slack,
+                std::vector<char>& marked, std::vector<double>& second) {
+  const std::size_t size = s.k.size();
+  if (size < 2) return;
   double best = std::numeric_limits<double>::infinity();
   std::size_t first_best = size;
   for (std::size_t i = 0; i < size; ++i) {
-    if (s.k[i] < 0 || s.k[i] >= n) continue;
-    if (f[i] < best) {  // false for NaN
+    if (f[i] < best && s.k[i] >= 0 && s.k[i] < n) {  // false for NaN
       best = f[i];
       first_best = i;
     }
   }
+  // |Second difference| at each sample with both neighbours one spacing
+  // away; NaN elsewhere, and where any of the three is outside the domain.
+  second.resize(size);
+  second[0] = second[size - 1] = kNaN;
+  for (std::size_t i = 1; i + 1 < size; ++i) {
+    const double d = std::abs(f[i - 1] - 2.0 * f[i] + f[i + 1]);
+    second[i] = (layout[i] & 2) ? d : kNaN;
+  }
+  if (first_best == size) {
+    for (std::size_t i = 0; i + 1 < size; ++i) {
+      if ((layout[i] & 1) && forced[i]) marked[i] = 1;
+    }
+    return;
+  }
   const double threshold = best + relative_slack * std::abs(best);
   for (std::size_t i = 0; i + 1 < size; ++i) {
-    if (s.k[i] < 0 || s.k[i] >= n || s.k[i + 1] - s.k[i] != s.spacing) continue;
+    if (!(layout[i] & 1) || marked[i]) continue;
     if (forced[i]) {
       marked[i] = 1;
       continue;
     }
-    if (first_best == size || marked[i]) continue;
-    const double low = lowest_in_cell(s, f, i, breaks[i] != 0);
+    const double a = f[i], b = f[i + 1];
+    if (std::isnan(a) && std::isnan(b)) continue;
+    const double da = second[i], db = second[i + 1];
+    // The smooth cell of lowest_in_cell, inline (most cells are): both
+    // second differences known means all four samples are in the domain.
+    const double low = !breaks[i] && !std::isnan(da + db) ? std::min(a, b) - std::max(da, db)
+                                                          : lowest_in_cell(s, f, i, breaks[i] != 0);
     if (i < first_best ? low <= threshold : low < threshold) marked[i] = 1;  // false for NaN
   }
-  if (first_best == size) return;
-  if (first_best > 0 && s.k[first_best - 1] >= 0 && s.k[first_best] - s.k[first_best - 1] == s.spacing) {
-    marked[first_best - 1] = 1;
-  }
-  if (first_best + 1 < size && s.k[first_best + 1] - s.k[first_best] == s.spacing) marked[first_best] = 1;
+  if (first_best > 0 && (layout[first_best - 1] & 1)) marked[first_best - 1] = 1;
+  if (layout[first_best] & 1) marked[first_best] = 1;
 }
 
 }  // namespace
@@ -207,7 +237,14 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
   // The spacings of the levels, in grid points: kGeometryCoarseStepDeg, then
   // a tenth of it where that divides, then every grid point. The coarse
   // spacing divides n.
-  int m = static_cast<int>(std::lround(kGeometryCoarseStepDeg / step_deg));
+  // The ideal program of the laws alone (no lift table, no lift error) is
+  // smooth between its known breaks at every scale: the wider step.
+  const CamProgram* ideal = dynamic_cast<const CamProgram*>(&lift);
+  bool laws_only = ideal != nullptr;
+  if (ideal) {
+    for (const Segment& s : ideal->segments()) laws_only = laws_only && !s.table;
+  }
+  int m = static_cast<int>(std::lround((laws_only ? kGeometryCoarseStepLawsDeg : kGeometryCoarseStepDeg) / step_deg));
   while (m >= 3 && n % m != 0) --m;
   if (m < 3 || n / m < 8) return analyse_cam_geometry_exhaustive(g, lift, program, step_deg);
   std::vector<int> spacings{m};
@@ -317,6 +354,7 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
   // of zero (about -1 on a cam that is star-shaped about its axis).
   std::vector<char> turn_cells(level.k.size(), 0);
   std::vector<char> breaks, narrow_rise, narrow_return, none;
+  std::vector<double> scratch;
   cell_flags(level, breaks, narrow_rise, narrow_return);
   for (std::size_t i = 0; i + 1 < level.k.size(); ++i) {
     if (level.k[i] < 0 || level.k[i] >= n) continue;
@@ -330,24 +368,32 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
   // point. The pressure angles are ranked on the ratio: two grid points
   // whose ratios are a few units in the last place apart may rank the other
   // way in atan2, so their cells are kept within 1e-12.
-  std::vector<int> exact_pressure, exact_radius;
+  std::vector<int> exact;            // ascending grid points
+  std::vector<char> exact_pressure;  // each: in a cell marked for a pressure angle
   for (std::size_t li = 1; li < spacings.size(); ++li) {
     if (li > 1) cell_flags(level, breaks, narrow_rise, narrow_return);
     none.assign(level.k.size(), 0);
+    const std::vector<unsigned char> layout = sample_layout(level, n);
     std::vector<char> pressure(level.k.size(), 0), radius(level.k.size(), 0);
-    mark_cells(level, level.f[kRisePressure], n, breaks, narrow_rise, 1e-12, pressure);
-    mark_cells(level, level.f[kReturnPressure], n, breaks, narrow_return, 1e-12, pressure);
-    mark_cells(level, level.f[kPitchConvex], n, breaks, none, 0.0, radius);
-    mark_cells(level, level.f[kSurfaceConvex], n, breaks, none, 0.0, radius);
-    mark_cells(level, level.f[kSurfaceConcave], n, breaks, none, 0.0, radius);
+    mark_cells(level, layout, level.f[kRisePressure], n, breaks, narrow_rise, 1e-12, pressure, scratch);
+    mark_cells(level, layout, level.f[kReturnPressure], n, breaks, narrow_return, 1e-12, pressure, scratch);
+    mark_cells(level, layout, level.f[kPitchConvex], n, breaks, none, 0.0, radius, scratch);
+    mark_cells(level, layout, level.f[kSurfaceConvex], n, breaks, none, 0.0, radius, scratch);
+    mark_cells(level, layout, level.f[kSurfaceConcave], n, breaks, none, 0.0, radius, scratch);
+    // The marked cells come in ascending order and each run of samples
+    // ascends: appending only what lies past the last sample keeps the
+    // next level sorted and unique.
     const int next = spacings[li];
     if (next == 1) {
       for (std::size_t i = 0; i < level.k.size(); ++i) {
         if (!pressure[i] && !radius[i]) continue;
-        for (int k = level.k[i]; k <= level.k[i + 1]; ++k) {
-          if (k < 0) continue;
-          if (k >= n) break;
-          (pressure[i] ? exact_pressure : exact_radius).push_back(k);
+        for (int k = std::max(level.k[i], 0); k <= level.k[i + 1] && k < n; ++k) {
+          if (!exact.empty() && k <= exact.back()) {
+            if (k == exact.back() && pressure[i]) exact_pressure.back() = 1;
+            continue;
+          }
+          exact.push_back(k);
+          exact_pressure.push_back(pressure[i]);
         }
       }
       break;
@@ -356,27 +402,19 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
     finer.spacing = next;
     for (std::size_t i = 0; i < level.k.size(); ++i) {
       if (!pressure[i] && !radius[i]) continue;
-      for (int k = level.k[i] - next; k <= level.k[i + 1] + next; k += next) finer.k.push_back(k);
+      for (int k = level.k[i] - next; k <= level.k[i + 1] + next; k += next) {
+        if (finer.k.empty() || k > finer.k.back()) finer.k.push_back(k);
+      }
     }
-    std::sort(finer.k.begin(), finer.k.end());
-    finer.k.erase(std::unique(finer.k.begin(), finer.k.end()), finer.k.end());
     evaluate(finer, false);
     level = std::move(finer);
   }
 
   // Every grid point of the last marked cells, in the exhaustive scan's
   // order, with its expressions and keep_min / keep_max.
-  std::sort(exact_pressure.begin(), exact_pressure.end());
-  exact_pressure.erase(std::unique(exact_pressure.begin(), exact_pressure.end()), exact_pressure.end());
-  std::vector<int> exact;
-  std::sort(exact_radius.begin(), exact_radius.end());
-  std::set_union(exact_pressure.begin(), exact_pressure.end(), exact_radius.begin(), exact_radius.end(),
-                 std::back_inserter(exact));
-  exact.erase(std::unique(exact.begin(), exact.end()), exact.end());
-  std::size_t next_pressure = 0;
-  for (int k : exact) {
-    while (next_pressure < exact_pressure.size() && exact_pressure[next_pressure] < k) ++next_pressure;
-    const bool with_pressure = next_pressure < exact_pressure.size() && exact_pressure[next_pressure] == k;
+  for (std::size_t e = 0; e < exact.size(); ++e) {
+    const int k = exact[e];
+    const bool with_pressure = exact_pressure[e] != 0;
     const double angle = k * step_deg;
     const double theta = angle / to_deg;
     const LiftValues l = lift.at(theta);
