@@ -59,11 +59,14 @@ struct CamGeometryReport {
 // cut: the program itself or a machined lift.
 //
 // analyse_cam_geometry finds the exhaustive scan's grid points without
-// visiting them all: a coarse scan every kGeometryCoarseStepDeg (or
-// kGeometryCoarseStepLawsDeg), finer scans, then every `step_deg` point of the coarse cells that could hold a better value than
-// the coarse scan's best (docs/geometry.md, "How the scan works").
-// analyse_cam_geometry_exhaustive visits every grid point: the reference the
-// tests compare with, field by field.
+// visiting them all: samples every kGeometryCoarseStepDeg (a machined lift,
+// a lift table) or kGeometryCoarseStepLawsDeg (a program of the laws
+// alone), then a tenth as densely in the cells that could hold a better
+// value than the best sample, then every `step_deg` point of the cells
+// still in question, with the exhaustive scan's expressions
+// (docs/geometry.md, "How the scan works"). analyse_cam_geometry_exhaustive
+// visits every grid point: the reference the tests compare with, field by
+// field.
 inline constexpr double kGeometryStepDeg = 0.01;
 inline constexpr double kGeometryCoarseStepDeg = 0.5;      // a machined lift, a lift table
 inline constexpr double kGeometryCoarseStepLawsDeg = 1.0;  // a program of the laws alone

@@ -382,10 +382,24 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: random cams", "[geo
 }
 
 TEST_CASE("the fast scan of the basic cam evaluates the lift at few points", "[geometry]") {
-  const Case c;
+  // The ideal program: 360 coarse points (1 degree), then about 40 at 0.1
+  // degree and 40 at 0.01 degree per candidate (the two strokes' pressure
+  // angle and radius extrema, the segment ends): 742 when written.
+  Case c;
   const CamProgram program(c.model.program);
   const CamGeometry g = make_cam_geometry(c.model.cam);
   const CamGeometryReport fast = analyse_cam_geometry(g, program, program);
   require_same_report(fast, analyse_cam_geometry_exhaustive(g, program, program));
-  CHECK(fast.points_evaluated <= 2000);
+  CHECK(fast.points_evaluated <= 800);
+  // One machined lift: 720 coarse points (0.5 degree, the spline's knots
+  // every 2 degrees), then 0.05 and 0.01 degree: 1095 when written.
+  apply_assignment(c, "lift_error.mode=simulated");
+  const Excitation excitation = build_excitation(c);
+  const CamGeometryReport machined = analyse_cam_geometry(g, *excitation.lift, program);
+  require_same_report(machined, analyse_cam_geometry_exhaustive(g, *excitation.lift, program));
+  CHECK(machined.points_evaluated <= 1200);
+  // Another grid (0.02 degree): the same scheme on it.
+  const CamGeometryReport coarser = analyse_cam_geometry(g, program, program, 0.02);
+  require_same_report(coarser, analyse_cam_geometry_exhaustive(g, program, program, 0.02));
+  CHECK(coarser.points_evaluated < 18000 / 10);
 }
