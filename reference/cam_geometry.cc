@@ -164,6 +164,9 @@ double lowest_in_cell(const Samples& s, const std::vector<double>& f, std::size_
 // first sample attaining B and every earlier cell that could reach B
 // itself. A later cell whose ends and estimate sit exactly at B (a dwell of
 // the ideal program: one value to the bit) holds no better value.
+// Samples i and i + 1 one spacing apart (NaN-free |differences| need it).
+bool s_adjacent(const Samples& s, std::size_t i) { return i + 1 < s.k.size() && s.k[i + 1] - s.k[i] == s.spacing; }
+
 // Per sample of a level: 1 if the cell from it to the next is one of the
 // scan's (starts in 0 .. n - 1, the next sample one spacing on), 2 if both
 // its neighbours are one spacing away (its second difference is known).
@@ -378,7 +381,31 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
     mark_cells(level, layout, level.f[kRisePressure], n, breaks, narrow_rise, 1e-12, pressure, scratch);
     mark_cells(level, layout, level.f[kReturnPressure], n, breaks, narrow_return, 1e-12, pressure, scratch);
     mark_cells(level, layout, level.f[kPitchConvex], n, breaks, none, 0.0, radius, scratch);
-    mark_cells(level, layout, level.f[kSurfaceConvex], n, breaks, none, 0.0, radius, scratch);
+    // rho - R_r runs down to 0 where rho crosses R_r: a cell with the
+    // crossing (both ends convex, one undercut) could hold any small value
+    // and is marked; so is one with both ends undercut where rho could rise
+    // past R_r in between (its ends plus twice the nearby first differences).
+    std::vector<char>& crossing = none;
+    {
+      const std::vector<double>& pitch = level.f[kPitchConvex];
+      const std::vector<double>& surface = level.f[kSurfaceConvex];
+      for (std::size_t i = 0; i + 1 < level.k.size(); ++i) {
+        if (!(layout[i] & 1) || std::isnan(pitch[i]) || std::isnan(pitch[i + 1])) continue;
+        const bool a_in = !std::isnan(surface[i]), b_in = !std::isnan(surface[i + 1]);
+        if (a_in != b_in) {
+          crossing[i] = 1;
+        } else if (!a_in) {
+          double slope = std::abs(pitch[i + 1] - pitch[i]);
+          if (i > 0 && s_adjacent(level, i - 1)) slope = std::max(slope, std::abs(pitch[i] - pitch[i - 1]));
+          if (i + 2 < level.k.size() && s_adjacent(level, i + 1)) {
+            slope = std::max(slope, std::abs(pitch[i + 2] - pitch[i + 1]));
+          }
+          if (!(std::max(pitch[i], pitch[i + 1]) + 2.0 * slope < g.roller_radius_m)) crossing[i] = 1;
+        }
+      }
+    }
+    mark_cells(level, layout, level.f[kSurfaceConvex], n, breaks, crossing, 0.0, radius, scratch);
+    std::fill(none.begin(), none.end(), 0);
     mark_cells(level, layout, level.f[kSurfaceConcave], n, breaks, none, 0.0, radius, scratch);
     // The marked cells come in ascending order and each run of samples
     // ascends: appending only what lies past the last sample keeps the

@@ -312,6 +312,19 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: programs, tables, m
     if (c.lift_error.mode == "none") {
       c.lift_error.mode = "simulated";
       compare_scans(c, coverage);
+    } else {
+      // Realisations drawn from the inspection data's statistics, on the
+      // case's cam and on a small base circle.
+      c.lift_error.mode = "inspection_sampled";
+      for (int seed = 1; seed <= 3; ++seed) {
+        for (const char* base : {"0.0762", "0.015"}) {
+          Case sampled = c;
+          apply_assignment(sampled, "lift_error.seed=" + std::to_string(seed));
+          apply_assignment(sampled, std::string("cam.base_circle_diameter_m=") + base);
+          INFO("inspection_sampled, seed " << seed << ", base circle " << base);
+          compare_scans(sampled, coverage);
+        }
+      }
     }
   }
   // The whole-cam valve table, ideal and machined, with a small base circle.
