@@ -375,9 +375,25 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: random cams", "[geo
     Case c = with({"program.motion=" + motion, "cam.base_circle_diameter_m=" + number(base_d),
                    "cam.roller_diameter_m=" + number(roller_d), "cam.offset_m=" + number(offset),
                    "program.lift_m=" + number(lift)});
-    c.model.program.segments = program_shape(static_cast<int>(rng() % 3));
-    for (SegmentSpec& s : c.model.program.segments) {
-      if (s.lift_m != 0.0) s.lift_m = 0.5 * lift;  // R-R-R: two returns of half the lift
+    const int shape = static_cast<int>(rng() % 4);
+    if (shape < 3) {
+      c.model.program.segments = program_shape(shape);
+      for (SegmentSpec& s : c.model.program.segments) {
+        if (s.lift_m != 0.0) s.lift_m = 0.5 * lift;  // R-R-R: two returns of half the lift
+      }
+    } else {
+      // D-R-D-R-D with random ends on a quarter degree: strokes from a few
+      // degrees to most of the cam.
+      double weights[5], total = 0.0;
+      for (double& w : weights) total += (w = 0.05 + unit(rng));
+      double end = 0.0;
+      const SegmentKind kinds[5] = {SegmentKind::dwell, SegmentKind::rise, SegmentKind::dwell, SegmentKind::fall,
+                                    SegmentKind::dwell};
+      c.model.program.segments.clear();
+      for (int q = 0; q < 5; ++q) {
+        end += 360.0 * weights[q] / total;
+        c.model.program.segments.push_back({kinds[q], q == 4 ? 360.0 : std::round(end * 4.0) / 4.0, "", 0});
+      }
     }
     if (rng() % 3 != 0) {
       apply_assignment(c, "lift_error.mode=simulated");
