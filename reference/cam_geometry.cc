@@ -228,6 +228,56 @@ void mark_cells(const Samples& s, const std::vector<unsigned char>& layout, cons
   if (layout[first_best] & 1) marked[first_best] = 1;
 }
 
+// The curvature 1/rho is continuous through an inflection (rho passes
+// through infinity), so a concave stretch narrower than a cell, between two
+// convex samples, shows as a dip of 1/rho below zero that the samples of
+// R_r - rho cannot see (nor a convex one between concave samples). Marks
+// every cell whose curvature could cross zero between its ends (the ends'
+// range widened by the nearby second differences and twice the first
+// differences) and reach a radius that would beat the level's best: a
+// concave |rho| with R_r + |rho| at most the best R_r - rho, a convex rho
+// at most the best rho or with rho - R_r at most the best R_c.
+void mark_curvature_islands(const Samples& s, const std::vector<unsigned char>& layout, int n, double roller,
+                            std::vector<char>& marked) {
+  const std::size_t size = s.k.size();
+  if (size < 2) return;
+  const std::vector<double>& convex = s.f[kPitchConvex];
+  const std::vector<double>& surface = s.f[kSurfaceConvex];
+  const std::vector<double>& concave = s.f[kSurfaceConcave];
+  auto best_of = [&](const std::vector<double>& f) {
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < size; ++i) {
+      if (s.k[i] >= 0 && s.k[i] < n && f[i] < best) best = f[i];
+    }
+    return best;
+  };
+  const double best_convex = best_of(convex), best_surface = best_of(surface), best_concave = best_of(concave);
+  std::vector<double> kappa(size);
+  for (std::size_t i = 0; i < size; ++i) {
+    kappa[i] = !std::isnan(convex[i]) ? 1.0 / convex[i] : (!std::isnan(concave[i]) ? 1.0 / (roller - concave[i]) : 0.0);
+  }
+  for (std::size_t i = 0; i + 1 < size; ++i) {
+    if (!(layout[i] & 1) || marked[i]) continue;
+    const double a = kappa[i], b = kappa[i + 1];
+    const bool both_convex = a > 0.0 && b > 0.0, both_concave = a < 0.0 && b < 0.0;
+    if (!both_convex && !both_concave) continue;  // a sign change: the domain-edge rules hold there
+    double spread = std::abs(b - a);
+    if (i > 0 && s_adjacent(s, i - 1)) spread = std::max(spread, std::abs(a - kappa[i - 1]));
+    if (s_adjacent(s, i + 1)) spread = std::max(spread, std::abs(kappa[i + 2] - b));
+    double curvature = 0.0;
+    if (layout[i] & 2) curvature = std::max(curvature, std::abs(kappa[i - 1] - 2.0 * a + b));
+    if (layout[i + 1] & 2) curvature = std::max(curvature, std::abs(a - 2.0 * b + kappa[i + 2]));
+    const double bound = curvature + 2.0 * spread;
+    if (both_convex) {
+      const double lowest = std::min(a, b) - bound;
+      if (lowest < 0.0 && roller - 1.0 / lowest <= best_concave) marked[i] = 1;
+    } else {
+      const double highest = std::max(a, b) + bound;
+      if (highest > 0.0 && (1.0 / highest <= best_convex || 1.0 / highest - roller <= best_surface)) marked[i] = 1;
+    }
+  }
+}
+
 }  // namespace
 
 // How it works and why it finds the exhaustive scan's points: the comments
@@ -407,6 +457,7 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
     mark_cells(level, layout, level.f[kSurfaceConvex], n, breaks, crossing, 0.0, radius, scratch);
     std::fill(none.begin(), none.end(), 0);
     mark_cells(level, layout, level.f[kSurfaceConcave], n, breaks, none, 0.0, radius, scratch);
+    mark_curvature_islands(level, layout, n, g.roller_radius_m, radius);
     // The marked cells come in ascending order and each run of samples
     // ascends: appending only what lies past the last sample keeps the
     // next level sorted and unique.
