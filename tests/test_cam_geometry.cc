@@ -410,6 +410,27 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: random cams", "[geo
   CHECK(coverage.concave > 5);
 }
 
+TEST_CASE("the fast scan finds the exhaustive scan's points: machined cams an earlier scan missed", "[geometry]") {
+  Coverage coverage;
+  // rho crosses R_r next to a knot on a coarse sample: the smallest R_c > 0
+  // lies in a cell no first-difference bound reaches.
+  INFO("undercut, interval 1, SM 2");
+  compare_scans(with({"program.motion=polynomial_345", "cam.base_circle_diameter_m=0.0023777378297809137",
+                      "cam.roller_diameter_m=0.019956763930353852", "cam.offset_m=0.0018418399942248596",
+                      "program.lift_m=0.017743898169861157", "lift_error.mode=simulated", "lift_error.seed=81465",
+                      "lift_error.interval_deg=1", "lift_error.smoothing=2"}),
+                coverage);
+  // A near-straight flank: concave stretches of a few hundredths of a degree
+  // between convex samples; the smallest concave |rho| sits in one.
+  INFO("near-straight flank, interval 1.2, SM 35");
+  compare_scans(with({"program.motion=simple_harmonic", "cam.base_circle_diameter_m=0.0030430619145033165",
+                      "cam.roller_diameter_m=0.02912657716713455", "cam.offset_m=-0.0060201198675122192",
+                      "program.lift_m=0.0062290147816523242", "lift_error.mode=simulated", "lift_error.seed=90358",
+                      "lift_error.interval_deg=1.2", "lift_error.smoothing=35"}),
+                coverage);
+  CHECK(coverage.concave == 2);
+}
+
 TEST_CASE("the fast scan of the basic cam evaluates the lift at few points", "[geometry]") {
   // The ideal program: 360 coarse points (1 degree), then about 40 at 0.1
   // degree and 40 at 0.01 degree per candidate (the two strokes' pressure
