@@ -171,3 +171,54 @@ int main(int argc, char** argv) {
   benchmark::Shutdown();
   return 0;
 }
+
+// smoothing_spline/<fit>_<points>: one Reinsch smoothing-spline fit
+// (reference/smoothing_spline.h) of a lift-error-like record, the constraint
+// active (SM = the number of points): natural and rest-to-rest on 361 knots
+// (half-degree steps over 180 degrees), periodic on 720 (one revolution).
+#include <random>
+
+#include "reference/smoothing_spline.h"
+
+namespace {
+
+struct SplineData {
+  std::vector<double> x, y, dy;
+};
+
+SplineData spline_data(int points, double span_deg) {
+  SplineData d;
+  std::mt19937_64 rng(1967);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int i = 0; i < points; ++i) {
+    const double deg = span_deg * i / points;
+    d.x.push_back(deg);
+    d.dy.push_back(deg < 30.0 || deg > 330.0 ? 0.02e-6 : 0.762e-6);
+    d.y.push_back(2e-6 * std::sin(deg * std::numbers::pi / 90.0) + d.dy.back() * noise(rng));
+  }
+  return d;
+}
+
+void smoothing_spline_natural(benchmark::State& state) {
+  const SplineData d = spline_data(361, 180.0);
+  for (auto _ : state) benchmark::DoNotOptimize(coscad::SmoothingSpline::fit(d.x, d.y, d.dy, 361.0));
+}
+BENCHMARK(smoothing_spline_natural)->Name("smoothing_spline/natural_361");
+
+void smoothing_spline_periodic(benchmark::State& state) {
+  const SplineData d = spline_data(720, 360.0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(coscad::SmoothingSpline::fit_periodic(d.x, d.y, d.dy, 720.0, 360.0));
+  }
+}
+BENCHMARK(smoothing_spline_periodic)->Name("smoothing_spline/periodic_720");
+
+void smoothing_spline_at_rest(benchmark::State& state) {
+  const SplineData d = spline_data(361, 180.0);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(coscad::SmoothingSpline::fit_at_rest(d.x, d.y, d.dy, 361.0, d.y.front(), d.y.back()));
+  }
+}
+BENCHMARK(smoothing_spline_at_rest)->Name("smoothing_spline/at_rest_361");
+
+}  // namespace
