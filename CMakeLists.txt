@@ -67,6 +67,8 @@ add_library(coscad_reference
   reference/modal_analysis.cc
   reference/random_normal.cc
   reference/smoothing_spline.cc
+  reference/periodic_smoothing_spline.cc
+  reference/rest_smoothing_spline.cc
   reference/lift_table.cc
   reference/lift_error.cc
   reference/rigid_kinematics.cc
