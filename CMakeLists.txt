@@ -66,6 +66,7 @@ add_library(coscad_reference
   reference/theoretical_characteristics.cc
   reference/modal_analysis.cc
   reference/random_normal.cc
+  reference/banded_ldlt.cc
   reference/smoothing_spline.cc
   reference/periodic_smoothing_spline.cc
   reference/rest_smoothing_spline.cc

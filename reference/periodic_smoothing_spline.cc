@@ -1,12 +1,14 @@
 // The periodic smoothing spline (SmoothingSpline::fit_periodic): the cyclic
 // system; the iteration on p is the natural fit's (smoothing_spline_internal.h).
-#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "reference/banded_ldlt.h"
 #include "reference/input_error.h"
 #include "reference/smoothing_spline.h"
 #include "reference/smoothing_spline_internal.h"
@@ -23,8 +25,9 @@ namespace {
 // index taken modulo n, h_{n-1} = x_0 + P - x_{n-1}. Q and T become cyclic
 // (Q is then symmetric), c has no end conditions, and M = p Q D^2 Q + T is
 // cyclic pentadiagonal. Its LDL^T factor keeps the band except in the last
-// two rows, which fill in (the corner entries): an envelope factorisation
-// stores each row from its first non-zero column, O(n) work and storage.
+// two rows, which fill in (the corner entries): the envelope factorisation of
+// banded_ldlt.h stores each row from its first non-zero column, O(n) work
+// and storage.
 
 struct CyclicProblem {
   std::size_t n;            // knots in one period = intervals
@@ -32,21 +35,25 @@ struct CyclicProblem {
   std::vector<double> dy2;
   std::vector<double> qy;   // Q y
   std::vector<std::array<double, 5>> t, b;  // row i: offsets -2..2 of T and Q D^2 Q
-};
-
-// L unit lower triangular by rows: row i holds columns first[i]..i-1.
-struct EnvelopeFactor {
-  std::vector<std::size_t> first;
-  std::vector<std::vector<double>> row;
-  std::vector<double> pivot;
+  // M's envelope: row i from column i - 2, the last two rows from column 0
+  // (their wrapped entries at columns 0 and 1 and the fill between).
+  EnvelopeProfile envelope;
 };
 
 struct CyclicPass {
   std::vector<double> c, v;
   double e = 0.0, f = 0.0;
   bool finite = true;
-  EnvelopeFactor factor;
+  EnvelopeLdlt factor;  // of M = p Q D^2 Q + T
+
+  explicit CyclicPass(EnvelopeLdlt m) : factor(std::move(m)) {}
 };
+
+EnvelopeProfile cyclic_envelope(std::size_t n) {
+  std::vector<std::size_t> first(n);
+  for (std::size_t i = 0; i < n; ++i) first[i] = i + 2 >= n ? 0 : (i >= 2 ? i - 2 : 0);
+  return EnvelopeProfile(std::move(first));
+}
 
 std::vector<double> cyclic_q_times(const CyclicProblem& pr, const std::vector<double>& z) {
   const std::size_t n = pr.n;
@@ -63,6 +70,7 @@ CyclicProblem make_cyclic_problem(std::span<const double> x, std::span<const dou
   CyclicProblem pr;
   const std::size_t n = x.size();
   pr.n = n;
+  pr.envelope = cyclic_envelope(n);
   pr.h.resize(n);
   for (std::size_t i = 0; i + 1 < n; ++i) pr.h[i] = x[i + 1] - x[i];
   pr.h[n - 1] = x[0] + period - x[n - 1];
@@ -91,59 +99,24 @@ CyclicProblem make_cyclic_problem(std::span<const double> x, std::span<const dou
   return pr;
 }
 
-EnvelopeFactor cyclic_factor(const CyclicProblem& pr, double p) {
+CyclicPass cyclic_solve(const CyclicProblem& pr, double p) {
   const std::size_t n = pr.n;
-  EnvelopeFactor L;
-  L.first.resize(n);
-  L.row.resize(n);
-  L.pivot.resize(n);
+  CyclicPass pass(EnvelopeLdlt(pr.envelope, SumOrder::inward));
+  EnvelopeLdlt& m = pass.factor;
   // Row i's entries of the lower triangle: offsets -1, -2 and, for the last
   // two rows, the wrapped +2, +1 entries at columns 0, 1.
   for (std::size_t i = 0; i < n; ++i) {
-    L.first[i] = i + 2 >= n ? 0 : (i >= 2 ? i - 2 : 0);
-    std::vector<double>& r = L.row[i];
-    r.assign(i - L.first[i] + 1, 0.0);  // columns first..i, the diagonal last
     for (int off = -2; off <= 2; ++off) {
       const std::size_t col = (i + n + static_cast<std::size_t>(off + 2) - 2) % n;
       if (col > i) continue;
       const std::size_t o = static_cast<std::size_t>(off + 2);
-      r[col - L.first[i]] += p * pr.b[i][o] + pr.t[i][o];
+      m(i, col) += p * pr.b[i][o] + pr.t[i][o];
     }
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    std::vector<double>& r = L.row[i];
-    const std::size_t fi = L.first[i];
-    for (std::size_t j = fi; j < i; ++j) {
-      const std::size_t fj = L.first[j];
-      double sum = r[j - fi];
-      for (std::size_t k = std::max(fi, fj); k < j; ++k) sum -= r[k - fi] * L.pivot[k] * L.row[j][k - fj];
-      r[j - fi] = sum / L.pivot[j];
-    }
-    double d = r[i - fi];
-    for (std::size_t k = fi; k < i; ++k) d -= r[k - fi] * r[k - fi] * L.pivot[k];
-    L.pivot[i] = d;
-    r.pop_back();  // the diagonal now lives in pivot
-  }
-  return L;
-}
-
-void envelope_forward(const EnvelopeFactor& L, std::vector<double>& z) {
-  for (std::size_t i = 0; i < z.size(); ++i) {
-    for (std::size_t j = L.first[i]; j < i; ++j) z[i] -= L.row[i][j - L.first[i]] * z[j];
-  }
-}
-
-CyclicPass cyclic_solve(const CyclicProblem& pr, double p) {
-  const std::size_t n = pr.n;
-  CyclicPass pass;
-  pass.factor = cyclic_factor(pr, p);
-  const EnvelopeFactor& L = pass.factor;
+  // In the order of the envelope solver this fit was written with.
+  m.factor();
   pass.c = pr.qy;
-  envelope_forward(L, pass.c);
-  for (std::size_t i = 0; i < n; ++i) pass.c[i] /= L.pivot[i];
-  for (std::size_t i = n; i-- > 0;) {
-    for (std::size_t j = L.first[i]; j < i; ++j) pass.c[j] -= L.row[i][j - L.first[i]] * pass.c[i];
-  }
+  m.solve(pass.c);
   const std::vector<double> qc = cyclic_q_times(pr, pass.c);
   pass.v.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
@@ -151,19 +124,14 @@ CyclicPass cyclic_solve(const CyclicProblem& pr, double p) {
     pass.e += pass.v[k] * qc[k];
   }
   pass.f = p * (p * pass.e);
-  pass.finite = std::isfinite(pass.f) &&
-                std::all_of(L.pivot.begin(), L.pivot.end(), [](double d) { return std::isfinite(d) && d > 0.0; });
+  pass.finite = std::isfinite(pass.f) && m.positive_definite();
   return pass;
 }
 
 double cyclic_derivative_term(const CyclicProblem& pr, const CyclicPass& pass) {
   std::vector<double> w = cyclic_q_times(pr, pass.v);
-  envelope_forward(pass.factor, w);
-  double g = 0.0;
-  for (std::size_t i = 0; i < pr.n; ++i) g += w[i] * w[i] / pass.factor.pivot[i];
-  return g;
+  return pass.factor.inverse_form(w);
 }
-
 
 }  // namespace
 

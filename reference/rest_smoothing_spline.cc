@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "reference/banded_ldlt.h"
 #include "reference/input_error.h"
 #include "reference/smoothing_spline.h"
 #include "reference/smoothing_spline_internal.h"
@@ -103,6 +104,7 @@ struct RestProblem {
   Banded g, r;                   // over all n + 3 coefficients
   std::vector<double> gy;        // B^T W y
   std::vector<double> fixed;     // the level of each fixed coefficient (NaN: free)
+  EnvelopeProfile band;          // G + lambda R's over the free coefficients
 };
 
 RestProblem make_rest_problem(std::span<const double> x, std::span<const double> y,
@@ -110,6 +112,7 @@ RestProblem make_rest_problem(std::span<const double> x, std::span<const double>
   RestProblem pr;
   const std::size_t n = x.size() - 1;
   pr.n = n;
+  pr.band = EnvelopeProfile::band(n - 3, kBand);
   const double h0 = x[1] - x[0], h1 = x[n] - x[n - 1];
   pr.t.resize(n + 7);
   for (std::size_t k = 0; k <= n; ++k) pr.t[k + 3] = x[k];
@@ -170,9 +173,10 @@ RestPass rest_solve(const RestProblem& pr, double lambda) {
   const std::size_t m = pr.n + 3;
   const std::size_t lo = 3, hi = pr.n;  // free coefficients lo..hi-1
   const std::size_t nf = hi - lo;
-  // Banded LDL^T of (G + lambda R) over the free coefficients.
-  std::vector<std::array<double, kBand + 1>> l(nf, {0, 0, 0, 0});  // l[i][o] = L(i, i - o)
-  std::vector<double> pivot(nf), z(nf);
+  // (G + lambda R) z = rhs over the free coefficients, banded, in the order
+  // of the band solver this fit was written with (SumOrder::outward).
+  EnvelopeLdlt a(pr.band, SumOrder::outward);
+  std::vector<double> z(nf);
   for (std::size_t i = 0; i < nf; ++i) {
     const std::size_t gi = lo + i;
     double rhs = pr.gy[gi];
@@ -181,26 +185,13 @@ RestPass rest_solve(const RestProblem& pr, double lambda) {
       rhs -= (band_at(pr.g, gi, j) + lambda * band_at(pr.r, gi, j)) * pr.fixed[j];
     }
     z[i] = rhs;
-    for (std::size_t o = std::min<std::size_t>(kBand, i); o >= 1; --o) {
-      const std::size_t j = i - o;
-      double sum = band_at(pr.g, gi, lo + j) + lambda * band_at(pr.r, gi, lo + j);
-      for (std::size_t k = (i > kBand ? i - kBand : 0); k < j; ++k) {
-        if (j - k > kBand) continue;
-        sum -= l[i][i - k] * pivot[k] * l[j][j - k];
-      }
-      l[i][o] = sum / pivot[j];
+    for (std::size_t j = pr.band.first(i); j < i; ++j) {
+      a(i, j) = band_at(pr.g, gi, lo + j) + lambda * band_at(pr.r, gi, lo + j);
     }
-    double d = pr.g[gi][0] + lambda * pr.r[gi][0];
-    for (std::size_t o = 1; o <= std::min<std::size_t>(kBand, i); ++o) d -= l[i][o] * l[i][o] * pivot[i - o];
-    pivot[i] = d;
+    a(i, i) = pr.g[gi][0] + lambda * pr.r[gi][0];
   }
-  for (std::size_t i = 0; i < nf; ++i) {
-    for (std::size_t o = 1; o <= std::min<std::size_t>(kBand, i); ++o) z[i] -= l[i][o] * z[i - o];
-  }
-  for (std::size_t i = 0; i < nf; ++i) z[i] /= pivot[i];
-  for (std::size_t i = nf; i-- > 0;) {
-    for (std::size_t o = 1; o <= kBand && i + o < nf; ++o) z[i] -= l[i + o][o] * z[i + o];
-  }
+  a.factor();
+  a.solve(z);
   RestPass pass;
   pass.alpha = pr.fixed;
   for (std::size_t i = 0; i < nf; ++i) pass.alpha[lo + i] = z[i];

@@ -1,14 +1,14 @@
 #include "reference/smoothing_spline.h"
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstddef>
-#include <limits>
-#include <stdexcept>
+#include <span>
 #include <string>
 #include <utility>
+#include <vector>
 
+#include "reference/banded_ldlt.h"
 #include "reference/input_error.h"
 #include "reference/smoothing_spline_internal.h"
 
@@ -77,16 +77,12 @@ namespace {
 // All work vectors are indexed by knot, 0..n, with one zero entry beyond x_n.
 // The unknowns of the pentadiagonal system sit at the interior knots 1..n-1;
 // entries 0 and n stay zero, which is how c_0 = c_n = 0 enters without
-// special cases.
+// special cases. The system itself goes to the shared solver
+// (banded_ldlt.h) with the interior knot i as its unknown i - 1.
 
 // Symmetric pentadiagonal matrix by diagonals: M(i,i), M(i,i+1), M(i,i+2).
 struct Pentadiagonal {
   std::vector<double> d0, d1, d2;
-};
-
-// M = L diag(pivot) L^T, L unit lower with l1[i] = L(i+1,i), l2[i] = L(i+2,i).
-struct LdltFactor {
-  std::vector<double> pivot, l1, l2;
 };
 
 // The parts of Reinsch's system that do not depend on p.
@@ -97,6 +93,7 @@ struct Problem {
   std::vector<double> qty;  // Q^T y
   Pentadiagonal t;          // T (tridiagonal: d2 = 0)
   Pentadiagonal b;          // Q^T D^2 Q
+  EnvelopeProfile band;     // M's: half-width 2 over the n - 1 interior knots
 };
 
 // One pass of the iteration at a given p.
@@ -106,8 +103,15 @@ struct Pass {
   double e = 0.0;         // ||D Q c||^2, F(p) = p^2 e
   double f = 0.0;         // F(p)
   bool finite = true;     // false once p Q^T D^2 Q overflows
-  LdltFactor factor;
+  EnvelopeLdlt factor;    // of M = p Q^T D^2 Q + T
+
+  explicit Pass(EnvelopeLdlt m) : factor(std::move(m)) {}
 };
+
+// The interior entries 1..n-1 of a knot-indexed vector: the solver's unknowns.
+std::span<double> interior(const Problem& pr, std::vector<double>& z) {
+  return std::span<double>(z).subspan(1, pr.n - 1);
+}
 
 // (Q^T z)_i, i = 1..n-1.
 std::vector<double> q_transpose_times(const Problem& pr, const std::vector<double>& z) {
@@ -136,6 +140,7 @@ Problem make_problem(std::span<const double> x, std::span<const double> y,
   Problem pr;
   pr.n = x.size() - 1;
   const std::size_t n = pr.n;
+  pr.band = EnvelopeProfile::band(n - 1, 2);
   pr.h.resize(n);
   for (std::size_t i = 0; i < n; ++i) pr.h[i] = x[i + 1] - x[i];
   pr.dy2.assign(n + 2, 0.0);
@@ -169,39 +174,21 @@ Problem make_problem(std::span<const double> x, std::span<const double> y,
   return pr;
 }
 
-LdltFactor factor(const Problem& pr, double p) {
-  const std::size_t n = pr.n;
-  LdltFactor L{std::vector<double>(n + 2, 0.0), std::vector<double>(n + 2, 0.0),
-               std::vector<double>(n + 2, 0.0)};
-  for (std::size_t i = 1; i < n; ++i) {
-    const double m0 = p * pr.b.d0[i] + pr.t.d0[i];
-    const double m1 = p * pr.b.d1[i] + pr.t.d1[i];
-    const double m2 = p * pr.b.d2[i];
-    const double back2 = i >= 2 ? L.l2[i - 2] * L.l2[i - 2] * L.pivot[i - 2] : 0.0;
-    L.pivot[i] = m0 - L.l1[i - 1] * L.l1[i - 1] * L.pivot[i - 1] - back2;
-    L.l1[i] = (m1 - L.l1[i - 1] * L.pivot[i - 1] * L.l2[i - 1]) / L.pivot[i];
-    L.l2[i] = m2 / L.pivot[i];
-  }
-  return L;
-}
-
-// z <- L^{-1} z over the interior.
-void forward_substitute(const LdltFactor& L, std::size_t n, std::vector<double>& z) {
-  for (std::size_t i = 1; i < n; ++i) {
-    z[i] -= L.l1[i - 1] * z[i - 1] + (i >= 2 ? L.l2[i - 2] * z[i - 2] : 0.0);
-  }
-}
-
+// M = p Q^T D^2 Q + T by diagonals at interior knot i: M(i,i), M(i,i-1),
+// M(i,i-2) (T is tridiagonal), factored and solved in the order of the
+// pentadiagonal solver this fit was written with (SumOrder::outward_grouped).
 Pass solve(const Problem& pr, double p) {
   const std::size_t n = pr.n;
-  Pass pass;
-  pass.factor = factor(pr, p);
-  const LdltFactor& L = pass.factor;
-  pass.c = pr.qty;
-  forward_substitute(L, n, pass.c);
-  for (std::size_t i = n - 1; i >= 1; --i) {
-    pass.c[i] = pass.c[i] / L.pivot[i] - L.l1[i] * pass.c[i + 1] - L.l2[i] * pass.c[i + 2];
+  Pass pass(EnvelopeLdlt(pr.band, SumOrder::outward_grouped));
+  EnvelopeLdlt& m = pass.factor;
+  for (std::size_t i = 1; i < n; ++i) {
+    m(i - 1, i - 1) = p * pr.b.d0[i] + pr.t.d0[i];
+    if (i >= 2) m(i - 1, i - 2) = p * pr.b.d1[i - 1] + pr.t.d1[i - 1];
+    if (i >= 3) m(i - 1, i - 3) = p * pr.b.d2[i - 2];
   }
+  m.factor();
+  pass.c = pr.qty;
+  m.solve(interior(pr, pass.c));
   pass.c[0] = pass.c[n] = pass.c[n + 1] = 0.0;
 
   const std::vector<double> qc = q_times(pr, pass.c);
@@ -211,9 +198,7 @@ Pass solve(const Problem& pr, double p) {
     pass.e += pass.v[k] * qc[k];
   }
   pass.f = p * (p * pass.e);  // this order cannot overflow when p is huge and e tiny
-  pass.finite = std::isfinite(pass.f) &&
-                std::all_of(L.pivot.begin() + 1, L.pivot.begin() + static_cast<std::ptrdiff_t>(n),
-                            [](double d) { return std::isfinite(d) && d > 0.0; });
+  pass.finite = std::isfinite(pass.f) && m.positive_definite();
   return pass;
 }
 
@@ -222,10 +207,7 @@ Pass solve(const Problem& pr, double p) {
 // factor already at hand.
 double derivative_term(const Problem& pr, const Pass& pass) {
   std::vector<double> w = q_transpose_times(pr, pass.v);
-  forward_substitute(pass.factor, pr.n, w);
-  double g = 0.0;
-  for (std::size_t i = 1; i < pr.n; ++i) g += w[i] * w[i] / pass.factor.pivot[i];
-  return g;
+  return pass.factor.inverse_form(interior(pr, w));
 }
 }  // namespace
 

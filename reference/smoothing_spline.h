@@ -37,9 +37,10 @@
 //
 // Algorithm. F(p) increases from F(0) = 0 to the least-squares chi-square as
 // p goes from 0 to infinity, so for SM below that limit there is one root.
-// Every pass solves the pentadiagonal system by an LDL^T factorisation,
-// evaluates F, and gets dF/dp from one more substitution with the same
-// factor: O(n) per pass, no dense matrix.
+// Every pass solves the pentadiagonal system by an LDL^T factorisation
+// (banded_ldlt.h, shared by the three fits), evaluates F, and gets dF/dp
+// from one more substitution with the same factor: O(n) per pass, no dense
+// matrix.
 //   Phase 1 is Reinsch's procedure: from p = 0, Newton steps for
 // sqrt(F(p)) = sqrt(SM). For one eigenmode sqrt(F) is concave and the steps
 // stay below the root, which Reinsch's stopping rule assumes; with several

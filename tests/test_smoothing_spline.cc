@@ -1464,6 +1464,29 @@ std::string first_difference(const SmoothingSpline& s, const before_shared_solve
   return std::string();
 }
 
+// Data on which exact zeros arise (c = 0 for a line; signed zeros for y of
+// -0.0): n + 1 integer knots, unit dy.
+std::vector<RandomCase> degenerate_cases(std::size_t points) {
+  std::vector<RandomCase> cases;
+  for (int kind = 0; kind < 3; ++kind) {
+    for (double sm : {0.0, 1.0, 1e12}) {
+      RandomCase c;
+      for (std::size_t i = 0; i < points; ++i) {
+        const double x = static_cast<double>(i);
+        c.x.push_back(x);
+        c.y.push_back(kind == 0 ? 0.0 : kind == 1 ? -0.0 : 2.0 * x + 1.0);
+        c.dy.push_back(1.0);
+      }
+      c.sm = sm;
+      c.period = static_cast<double>(points);
+      c.start_level = c.y.front();
+      c.end_level = c.y.back();
+      cases.push_back(c);
+    }
+  }
+  return cases;
+}
+
 // Point counts: every small size, then a few of the sizes lift tables use.
 std::vector<std::size_t> case_sizes(std::size_t smallest) {
   std::vector<std::size_t> sizes;
@@ -1489,6 +1512,13 @@ TEST_CASE("the natural fit returns the same doubles as before the shared banded 
   }
   // The cases exercise the iteration on p, not only its ends.
   CHECK(active > 100);
+  for (std::size_t points : {3, 4, 5, 9}) {
+    for (const RandomCase& c : degenerate_cases(points)) {
+      INFO(points << " points, y[1] = " << c.y[1] << ", SM = " << c.sm);
+      REQUIRE(first_difference(SmoothingSpline::fit(c.x, c.y, c.dy, c.sm),
+                               before_shared_solver::fit(c.x, c.y, c.dy, c.sm)) == "");
+    }
+  }
   const Data z = trend_plus_zigzag();  // phase 2 of the iteration
   REQUIRE(first_difference(SmoothingSpline::fit(z.x, z.y, z.dy, kZigzagSm),
                            before_shared_solver::fit(z.x, z.y, z.dy, kZigzagSm)) == "");
@@ -1507,6 +1537,13 @@ TEST_CASE("the periodic fit returns the same doubles as before the shared banded
     if (s.iterations() > 2) ++active;
   }
   CHECK(active > 100);
+  for (std::size_t points : {6, 7, 12}) {
+    for (const RandomCase& c : degenerate_cases(points)) {
+      INFO(points << " points, y[1] = " << c.y[1] << ", SM = " << c.sm);
+      REQUIRE(first_difference(SmoothingSpline::fit_periodic(c.x, c.y, c.dy, c.sm, c.period),
+                               before_shared_solver::fit_periodic(c.x, c.y, c.dy, c.sm, c.period)) == "");
+    }
+  }
 }
 
 TEST_CASE("the rest-to-rest fit returns the same doubles as before the shared banded solver", "[spline]") {
@@ -1522,4 +1559,12 @@ TEST_CASE("the rest-to-rest fit returns the same doubles as before the shared ba
     if (s.iterations() > 2) ++active;
   }
   CHECK(active > 100);
+  for (std::size_t points : {6, 7, 12}) {
+    for (const RandomCase& c : degenerate_cases(points)) {
+      INFO(points << " points, y[1] = " << c.y[1] << ", SM = " << c.sm);
+      REQUIRE(first_difference(
+                  SmoothingSpline::fit_at_rest(c.x, c.y, c.dy, c.sm, c.start_level, c.end_level),
+                  before_shared_solver::fit_at_rest(c.x, c.y, c.dy, c.sm, c.start_level, c.end_level)) == "");
+    }
+  }
 }
