@@ -86,6 +86,7 @@ class EnvelopeProfile {
   std::vector<std::size_t> below_start_, below_row_, below_at_;
   std::size_t stored_ = 0;           // entries below the diagonal
   std::size_t widest_ = 0;           // most entries below the diagonal in one row
+  std::size_t band_ = 0;             // w if the profile is the band of half-width w, else 0
 };
 
 // M, then its factor, on a profile the caller keeps alive.
@@ -115,6 +116,8 @@ class EnvelopeLdlt {
   double inverse_form(std::span<double> w) const;
 
  private:
+  void back_after(std::span<double> z, bool divide_first) const;
+
   const EnvelopeProfile* profile_;
   SumOrder order_;
   std::vector<double> lower_;     // L below the diagonal (M before factor())
