@@ -23,6 +23,7 @@
 #include <utility>
 #include <vector>
 
+#include "reference/banded_ldlt.h"
 #include "reference/input_error.h"
 #include "reference/smoothing_spline.h"
 
@@ -1567,4 +1568,81 @@ TEST_CASE("the rest-to-rest fit returns the same doubles as before the shared ba
                   before_shared_solver::fit_at_rest(c.x, c.y, c.dy, c.sm, c.start_level, c.end_level)) == "");
     }
   }
+}
+
+// ---- The shared solver on its own ------------------------------------------
+
+TEST_CASE("the envelope LDL^T solver solves M z = r and gives w^T M^-1 w on bands and cyclic envelopes",
+          "[smoothing_spline]") {
+  std::mt19937_64 rng(67);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  struct Shape {
+    const char* name;
+    EnvelopeProfile profile;
+  };
+  const auto cyclic = [](std::size_t n, std::size_t w) {
+    std::vector<std::size_t> first(n);
+    for (std::size_t i = 0; i < n; ++i) first[i] = i + w >= n ? 0 : (i > w ? i - w : 0);
+    return EnvelopeProfile(first);
+  };
+  std::vector<Shape> shapes;
+  for (std::size_t n : {1, 2, 3, 5, 9, 40}) {
+    for (std::size_t w : {1, 2, 3, 4}) shapes.push_back({"band", EnvelopeProfile::band(n, w)});
+  }
+  for (std::size_t n : {6, 7, 30}) {
+    shapes.push_back({"cyclic w = 2", cyclic(n, 2)});
+    shapes.push_back({"cyclic w = 3", cyclic(n, 3)});
+  }
+  for (const Shape& shape : shapes) {
+    const EnvelopeProfile& pf = shape.profile;
+    const std::size_t n = pf.size();
+    // A random matrix on the envelope, made diagonally dominant: SPD.
+    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = pf.first(i); j < i; ++j) {
+        const double v = unit(rng);
+        dense(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = v;
+        dense(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(i)) = v;
+      }
+    }
+    for (Eigen::Index i = 0; i < dense.rows(); ++i) dense(i, i) = dense.row(i).cwiseAbs().sum() + 1.0 + unit(rng) * 0.5;
+    Eigen::VectorXd r(static_cast<Eigen::Index>(n));
+    for (Eigen::Index i = 0; i < r.size(); ++i) r(i) = unit(rng);
+    const Eigen::VectorXd expected = dense.ldlt().solve(r);
+    const double expected_form = r.dot(expected);
+    for (SumOrder order : {SumOrder::inward, SumOrder::outward, SumOrder::outward_grouped}) {
+      INFO(shape.name << ", n = " << n << ", order " << static_cast<int>(order));
+      EnvelopeLdlt m(pf, order);
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = pf.first(i); j <= i; ++j) {
+          m(i, j) = dense(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+        }
+      }
+      m.factor();
+      CHECK(m.positive_definite());
+      std::vector<double> z(r.data(), r.data() + n);
+      m.solve(z);
+      // The steps one by one give the same doubles as solve().
+      std::vector<double> steps(r.data(), r.data() + n);
+      m.forward(steps);
+      m.divide(steps);
+      m.back(steps);
+      CHECK(steps == z);
+      for (std::size_t i = 0; i < n; ++i) CHECK(z[i] == Approx(expected(static_cast<Eigen::Index>(i))).epsilon(1e-12));
+      std::vector<double> w(r.data(), r.data() + n);
+      CHECK(m.inverse_form(w) == Approx(expected_form).epsilon(1e-12));
+    }
+  }
+  // An indefinite matrix shows in the pivots.
+  const EnvelopeProfile band = EnvelopeProfile::band(3, 1);
+  EnvelopeLdlt m(band, SumOrder::outward);
+  m(0, 0) = 1.0;
+  m(1, 0) = 2.0;
+  m(1, 1) = 1.0;
+  m(2, 1) = 0.0;
+  m(2, 2) = 1.0;
+  m.factor();
+  CHECK_FALSE(m.positive_definite());
+  CHECK(m.pivots()[1] == -3.0);
+  CHECK_THROWS_AS(EnvelopeProfile(std::vector<std::size_t>{0, 2}), std::invalid_argument);
 }
