@@ -53,9 +53,10 @@ namespace {
 
 // The loops of the header's equations, one instance per order and row shape.
 // Row i's L(i,k) is li[k], li = lower + origin[i]; d holds the pivots. A row
-// kernel with kWidth > 0 serves the rows i >= kWidth of a band of that
-// half-width, whose loops then have fixed trip counts and unroll; kWidth = 0
-// serves any row. Both perform the same operations in the same order.
+// kernel with kWidth > 0 serves the rows i >= max(kWidth, 2 kWidth - 2) of a
+// band of that half-width, whose loops then have fixed trip counts and
+// unroll; kWidth = 0 serves any row. Both perform the same operations in the
+// same order.
 struct Rows {
   const EnvelopeProfile& pf;
   const std::size_t* origin;
@@ -177,8 +178,8 @@ void back_by_columns_row(const Rows& rows, const double* lower, double* z, std::
   for (std::size_t a = 0; a < length; ++a) z[fi + a] -= li[fi + a] * z[i];
 }
 
-// The row kernels over all rows: the band's first kWidth rows and any
-// profile's rows by the general kernel, the others by the fixed-width one.
+// The row kernels over all rows: a band's top rows and any other profile's
+// rows by the general kernel, the band's others by the fixed-width one.
 template <std::size_t kWidth, class Row>
 void each_row(std::size_t n, Row row) {
   // From row 2 kWidth - 2 on, the rows a fixed-width row reads (i - kWidth + 1

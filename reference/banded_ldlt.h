@@ -27,7 +27,9 @@
 //   back substitution      z_j <- z_j - Sum_{i > j, first(i) <= j} L(i,j) z_i,  j = n-1..0  (z <- L^{-T} z)
 //
 // and w^T M^{-1} w = Sum_i (L^{-1} w)_i^2 / d_i (forward substitution only), the
-// term the iteration on the smoothing parameter needs for dF/dp.
+// term the iteration on the smoothing parameter needs for dF/dp. When the
+// back substitution goes by rows (SumOrder::outward*), solve() forms z_j / d_j
+// as it reaches z_j rather than in a pass of its own: the same operations.
 //
 // Order of summation. Floating-point addition is not associative, so the
 // order in which each sum above is accumulated is part of the result. The
@@ -35,8 +37,14 @@
 // names each so that the shared solver returns their results to the bit
 // (tests/test_smoothing_spline.cc compares against a copy of the old code).
 // In every order the off-diagonal sum of the factor runs k upwards, each
-// product is formed left to right as written below, and each term is
-// subtracted on its own unless stated.
+// product is formed left to right as the order states (L(i,k)^2 d_k as
+// (L(i,k) L(i,k)) d_k, L(i,j) z_j as written), and each term is subtracted
+// on its own unless stated. Band rows of half-width 2 and 3 run kernels with
+// fixed loop counts (banded_ldlt.cc), the same operations in the same order.
+//
+// Written here rather than taken from a library: the solver is part of
+// Reinsch's algorithm as the fits implement it, and its arithmetic is pinned
+// to theirs.
 #pragma once
 
 #include <cstddef>

@@ -1,6 +1,7 @@
 // Shared by the three smoothing-spline fits (smoothing_spline.cc, the natural
 // spline and evaluation; periodic_smoothing_spline.cc; rest_smoothing_spline.cc):
-// input validation and Reinsch's iteration on p. Not an interface.
+// input validation (all three) and Reinsch's iteration on p (the natural and
+// the periodic fit). Not an interface.
 #pragma once
 
 #include <cmath>
