@@ -113,7 +113,8 @@ CyclicPass cyclic_solve(const CyclicProblem& pr, double p) {
       m(i, col) += p * pr.b[i][o] + pr.t[i][o];
     }
   }
-  // In the order of the envelope solver this fit was written with.
+  // Factored and solved in the order of the envelope solver this fit was
+  // written with (SumOrder::inward).
   m.factor();
   pass.c = pr.qy;
   m.solve(pass.c);
