@@ -207,10 +207,10 @@ BENCHMARK(montecarlo)->Arg(200)->Arg(1000)->Unit(benchmark::kSecond)->Iterations
 void cam_geometry_scan(benchmark::State& state, bool machined, bool exhaustive) {
   coscad::Case c;
   if (machined) coscad::apply_assignment(c, "lift_error.mode=simulated");
-  const coscad::CamProgram program(c.model.program);
+  const coscad::Setup setup = coscad::resolve(c);
+  const coscad::CamProgram& program = *setup.program;
   const coscad::CamGeometry g = coscad::make_cam_geometry(c.model.cam);
-  const coscad::Excitation excitation = coscad::build_excitation(c);
-  const coscad::LiftProfile& lift = excitation.lift ? *excitation.lift : program;
+  const coscad::LiftProfile& lift = setup.machined_lift();
   coscad::CamGeometryReport r;
   for (auto _ : state) {
     r = exhaustive ? coscad::analyse_cam_geometry_exhaustive(g, lift, program)

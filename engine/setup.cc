@@ -1,5 +1,9 @@
 #include "engine/setup.h"
 
+#include <algorithm>
+#include <limits>
+#include <numbers>
+
 #include "engine/case_keys.h"
 #include "engine/inspection_file.h"
 #include "engine/lift_table_file.h"
@@ -105,11 +109,27 @@ Excitation build_excitation(const Setup& s) {
   return {m.lift, m.max_rate_of_deviation_mm_per_deg, m.knots};
 }
 
+// The closest two knots of the machined lift's error or two rows of a lift
+// table [deg] (infinite without either).
+double finest_spacing_deg(const std::vector<double>& angles, double to_deg) {
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < angles.size(); ++k) d = std::min(d, (angles[k] - angles[k - 1]) * to_deg);
+  return d;
+}
+
 CamGeometryCheck check_cam(const Setup& s) {
   const CamGeometry g = make_cam_geometry(s.resolved.model.cam);
   CamGeometryCheck out;
   out.machined = s.excitation.lift != nullptr;
-  out.report = analyse_cam_geometry(g, s.machined_lift(), *s.program);
+  // The coarse-to-fine scan finds the exhaustive scan's points when every
+  // feature of the lift is at least its first level wide
+  // (kGeometryCoarseStepDeg, docs/geometry.md "How the scan works"): a
+  // lift error on knots, or a table on rows, closer than that takes the
+  // exhaustive scan.
+  const double finest = std::min(s.table_row_spacing_deg,
+                                 finest_spacing_deg(s.excitation.knots.angle_rad, 180.0 / std::numbers::pi));
+  out.report = finest < kGeometryCoarseStepDeg ? analyse_cam_geometry_exhaustive(g, s.machined_lift(), *s.program)
+                                               : analyse_cam_geometry(g, s.machined_lift(), *s.program);
   out.warnings = pressure_angle_warnings(out.report, s.resolved.model.cam.pressure_angle_limit_deg);
   return out;
 }
@@ -133,6 +153,10 @@ Setup resolve(const Case& c) {
   s.resolved = c;
   const ProgramSpec spec = program_spec(c);
   s.program = std::make_shared<const CamProgram>(spec);
+  if (spec.table) s.table_row_spacing_deg = finest_spacing_deg(spec.table->angle_deg, 1.0);
+  for (const SegmentSpec& seg : spec.segments) {
+    if (seg.table) s.table_row_spacing_deg = std::min(s.table_row_spacing_deg, finest_spacing_deg(seg.table->angle_deg, 1.0));
+  }
   const LiftErrorMode mode = c.lift_error.mode;
   if (mode == LiftErrorMode::simulated) s.error_shape = shape_program(c, s.program);
   if (mode == LiftErrorMode::inspection || mode == LiftErrorMode::inspection_sampled) {

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -49,6 +50,7 @@ struct Setup {
   // under a law. Null without simulated error.
   std::shared_ptr<const CamProgram> error_shape;
   std::shared_ptr<const InspectionTable> inspection;  // lift_error.file, read once
+  double table_row_spacing_deg = std::numeric_limits<double>::infinity();  // closest rows of its lift tables
   Excitation excitation;
   CamGeometryCheck cam;
   std::shared_ptr<const CamFollowerSystem> system;

@@ -225,11 +225,10 @@ struct Coverage {
 
 // The case's cut lift (machined if it has a lift error), both scans, compared.
 void compare_scans(const Case& given, Coverage& coverage) {
-  Case c = given;
-  load_case_tables(c);
-  const CamProgram program(c.model.program);
-  const CamGeometry g = make_cam_geometry(c.model.cam);
-  const Excitation excitation = build_excitation(c);
+  const Setup setup = resolve(given);
+  const CamProgram& program = *setup.program;
+  const CamGeometry g = make_cam_geometry(given.model.cam);
+  const Excitation& excitation = setup.excitation;
   const LiftProfile& lift = excitation.lift ? *excitation.lift : program;
   const CamGeometryReport fast = analyse_cam_geometry(g, lift, program);
   const CamGeometryReport full = analyse_cam_geometry_exhaustive(g, lift, program);
@@ -297,7 +296,7 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: programs, tables, m
       c.model.program.segments = program_shape(shape);
       INFO("shape " << shape << ", " << motion);
       compare_scans(c, coverage);
-      c.lift_error.mode = "simulated";
+      c.lift_error.mode = LiftErrorMode::simulated;
       compare_scans(c, coverage);
     }
   }
@@ -309,13 +308,13 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: programs, tables, m
     load_case_file(c, std::string(COSCAD_DATA_DIR) + "/cases/" + file);
     INFO(file);
     compare_scans(c, coverage);
-    if (c.lift_error.mode == "none") {
-      c.lift_error.mode = "simulated";
+    if (c.lift_error.mode == LiftErrorMode::none) {
+      c.lift_error.mode = LiftErrorMode::simulated;
       compare_scans(c, coverage);
     } else {
       // Realisations drawn from the inspection data's statistics, on the
       // case's cam and on a small base circle.
-      c.lift_error.mode = "inspection_sampled";
+      c.lift_error.mode = LiftErrorMode::inspection_sampled;
       for (int seed = 1; seed <= 3; ++seed) {
         for (const char* base : {"0.0762", "0.015"}) {
           Case sampled = c;
@@ -333,7 +332,7 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: programs, tables, m
                    "program.motion=table", std::string("cam.base_circle_diameter_m=") + base});
     INFO("valve cam, base circle " << base);
     compare_scans(c, coverage);
-    c.lift_error.mode = "simulated";
+    c.lift_error.mode = LiftErrorMode::simulated;
     compare_scans(c, coverage);
   }
   // Machined lifts: seeds, intervals, smoothing; the basic cam and an
@@ -402,7 +401,7 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: random cams", "[geo
       apply_assignment(c, std::string("lift_error.smoothing=") + smoothing[rng() % 4]);
     }
     INFO("random cam " << i << ": " << motion << ", base " << base_d << ", roller " << roller_d << ", offset "
-                       << offset << ", lift error " << c.lift_error.mode);
+                       << offset << ", lift error " << to_string(c.lift_error.mode));
     compare_scans(c, coverage);
   }
   CHECK(coverage.machined > 80);
@@ -444,7 +443,8 @@ TEST_CASE("the fast scan of the basic cam evaluates the lift at few points", "[g
   // One machined lift: 720 coarse points (0.5 degree, the spline's knots
   // every 2 degrees), then 0.05 and 0.01 degree: 1095 when written.
   apply_assignment(c, "lift_error.mode=simulated");
-  const Excitation excitation = build_excitation(c);
+  const Setup setup = resolve(c);
+  const Excitation& excitation = setup.excitation;
   const CamGeometryReport machined = analyse_cam_geometry(g, *excitation.lift, program);
   require_same_report(machined, analyse_cam_geometry_exhaustive(g, *excitation.lift, program));
   CHECK(machined.points_evaluated <= 1200);
