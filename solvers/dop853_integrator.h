@@ -35,7 +35,7 @@
 // Everything else (options and their checks, fixed-step mode, the output
 // grid, events and their location and firing, hard failures and their
 // messages) is exactly as for RK45 (solvers/rk45_integrator.h's header
-// comment; the code is solvers/explicit_rk.h, shared), with "Dop853Integrator"
+// comment; the code is solvers/explicit_rk_driver.h, shared), with "Dop853Integrator"
 // in the messages. Differences from Hairer's code: f(t_{n+1}, x_{n+1}) is
 // evaluated in every trial step (Hairer's only after acceptance: one rhs call
 // more per rejected step, and the event functions come with it), and there
@@ -47,7 +47,7 @@
 //                     + initial_step_probes + restarts.
 //
 // The stage sums x + h sum_j a_ij k_j take, as RK45's, one rounding per
-// term where the target has FMA (solvers/explicit_rk.h, RkStageSums).
+// term where the target has FMA (solvers/rk_stage_sums.h, RkStageSums).
 #pragma once
 
 #include <array>
@@ -58,7 +58,7 @@
 #include <utility>
 #include <vector>
 
-#include "solvers/explicit_rk.h"
+#include "solvers/explicit_rk_driver.h"
 
 namespace coscad {
 
@@ -199,7 +199,7 @@ struct Dop853Tableau {
   }
 };
 
-// The settings (solvers/explicit_rk.h), with the controller defaults of
+// The settings (solvers/rk_controller.h), with the controller defaults of
 // Hairer's DOP853: safety 0.9, step ratio in [0.333, 6], beta 0 (I).
 using Dop853Options = ExplicitRkOptions<ControllerDefaults{0.9, 0.333, 6.0, 0.0}>;
 using Dop853Stats = ExplicitRkStats;
@@ -248,6 +248,7 @@ class Dop853Integrator
 
  private:
   friend class ExplicitRkDriver<Dop853Integrator, Dop853Options, Dop853Tableau::kStages>;
+  friend class ExplicitRkStages<Dop853Integrator, Dop853Tableau::kStages>;
   using T = Dop853Tableau;
   using Tableau = Dop853Tableau;
   using Sums = RkStageSums<Dop853Tableau>;

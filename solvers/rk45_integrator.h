@@ -119,7 +119,7 @@
 #include <utility>
 #include <vector>
 
-#include "solvers/explicit_rk.h"
+#include "solvers/explicit_rk_driver.h"
 
 namespace coscad {
 
@@ -158,7 +158,7 @@ struct Dopri5Tableau {
   }
 };
 
-// The settings (solvers/explicit_rk.h), with the controller defaults of
+// The settings (solvers/rk_controller.h), with the controller defaults of
 // Hairer's DOPRI5: safety 0.9, step ratio in [0.2, 10], beta 0.04 (PI).
 using Rk45Options = ExplicitRkOptions<ControllerDefaults{0.9, 0.2, 10.0, 0.04}>;
 using Rk45Stats = ExplicitRkStats;
@@ -199,6 +199,7 @@ class Rk45Integrator : public ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopr
 
  private:
   friend class ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopri5Tableau::kStages>;
+  friend class ExplicitRkStages<Rk45Integrator, Dopri5Tableau::kStages>;
   using Dense = Dopri5DenseOutput;
   using Tableau = Dopri5Tableau;
   using Sums = RkStageSums<Dopri5Tableau>;
