@@ -90,6 +90,7 @@ class CamFollowerSystem {
 
   std::size_t size() const { return 2 * dof_; }
   std::size_t degrees_of_freedom() const { return dof_; }
+  static constexpr std::size_t kStateSizes[] = {14, 8};  // size() with and without surge (solvers/ode_system.h)
   bool surge() const { return dof_ == 7; }
 
   // dx/dt at time t [s] (system interface of solvers/).

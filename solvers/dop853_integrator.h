@@ -270,7 +270,7 @@ class Dop853Integrator
                  std::span<const double> x, Work& w, double* g) const {
     const std::array<double*, T::kStages> k = stage_pointers(w);
     if constexpr (SecondOrderSplitSystem<System>) {
-      with_half_size(x.size(), [&](auto n) { split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n); });
+      with_half_size(system, x.size(), [&](auto n) { split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n); });
     } else {
       stages<1, kFsalStage>(system, t, h, t_next, x, w, k.data(), g);
     }

@@ -5,6 +5,7 @@
 
 #include <concepts>
 #include <cstddef>
+#include <iterator>
 #include <span>
 
 namespace coscad {
@@ -35,6 +36,19 @@ concept SecondOrderSplitSystem =
       { s.position_terms(t, q) } -> std::same_as<typename System::PositionTerms>;
       s.accelerations(t, q, v, terms, a);
     };
+
+// A system whose state size is one of a few known at compile time may list
+// them, as  static constexpr std::size_t kStateSizes[] = {...};  (or a
+// std::array): a solver may then specialise its loops for a state of a
+// listed size (the explicit Runge-Kutta methods unroll their stage sums over
+// a SecondOrderSplitSystem's n = size / 2; solvers/rk_trial_stages.h), with
+// the same operations and so the same results, and take the run-time size
+// for any other. Listing no sizes, or not the one of a run, costs only speed.
+template <class System>
+concept ListsStateSizes = requires {
+  { std::size(System::kStateSizes) } -> std::convertible_to<std::size_t>;
+  { System::kStateSizes[0] } -> std::convertible_to<std::size_t>;
+};
 
 // Work counters every solver reports.
 struct SolverStats {

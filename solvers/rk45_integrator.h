@@ -253,7 +253,7 @@ class Rk45Integrator : public ExplicitRkDriver<Rk45Integrator, Rk45Options, Dopr
                             std::span<const double> x, Work& w, double* g) const {
     using T = Dopri5Tableau;
     static_assert(T::e[T::kStages - 1] != 0.0, "the check of k_6 relies on it");
-    return with_half_size(x.size(), [&](auto n) {
+    return with_half_size(system, x.size(), [&](auto n) {
       const std::array<double*, T::kStages> k = stage_pointers(w);
       split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n);
       const bool finite = Sums::combine<kErrorRow, false>(w.xs.data(), nullptr, h, twice(n), k.data(),

@@ -2,7 +2,8 @@
 // DOP853; the driver is solvers/explicit_rk_driver.h): the buffers of an
 // integration (ExplicitRkWork), each stage's state and derivative, the
 // checks that a stage is finite, and the paired stages of a
-// SecondOrderSplitSystem.
+// SecondOrderSplitSystem, with the state size fixed at compile time where
+// the system lists its sizes (solvers/ode_system.h, ListsStateSizes).
 //
 // A method (CRTP, through the driver; it befriends ExplicitRkStages)
 // provides kName, Tableau (c, coefficient(row, j)), Sums =
@@ -12,6 +13,7 @@
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <iterator>
 #include <span>
 #include <string>
 #include <type_traits>
@@ -131,16 +133,28 @@ class ExplicitRkStages {
   template <std::size_t N>
   static Fixed<2 * N> twice(Fixed<N>) { return {}; }
 
-  // f(n) with n = x.size() / 2 as a Fixed size for the cam-follower sizes
-  // (7 and 4 DOF), the loops unrolled, any other at run time: the same
-  // operations; the unrolled ones 3 % faster on the basic case (measured
-  // A/B, warm, RK45).
-  template <class F>
-  static decltype(auto) with_half_size(std::size_t size, F&& f) {
-    switch (size) {
-      case 14: return f(Fixed<7>{});
-      case 8: return f(Fixed<4>{});
-      default: return f(size / 2);
+  // f(n) with n = size / 2 (a SecondOrderSplitSystem's degrees of freedom)
+  // as a Fixed size when size is one of the sizes System lists (the
+  // cam-follower model: 14 and 8), the loops unrolled, and at run time
+  // otherwise: the same operations; the unrolled ones 3 % faster on the
+  // basic case (measured A/B, warm, RK45).
+  template <class System, class F>
+  static decltype(auto) with_half_size(const System&, std::size_t size, F&& f) {
+    if constexpr (ListsStateSizes<System>) {
+      return with_listed_half_size<System, 0>(size, f);
+    } else {
+      return f(size / 2);
+    }
+  }
+  template <class System, std::size_t I, class F>
+  static decltype(auto) with_listed_half_size(std::size_t size, F& f) {
+    if constexpr (I < std::size(System::kStateSizes)) {
+      constexpr std::size_t listed = System::kStateSizes[I];
+      static_assert(listed % 2 == 0, "a SecondOrderSplitSystem's state sizes are even");
+      if (size == listed) return f(Fixed<listed / 2>{});
+      return with_listed_half_size<System, I + 1>(size, f);
+    } else {
+      return f(size / 2);
     }
   }
 

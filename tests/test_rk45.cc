@@ -770,6 +770,21 @@ struct SplitChain {
   }
 };
 
+// SplitChain listing state sizes (solvers/ode_system.h, ListsStateSizes):
+// the integrator unrolls its stages for N = size / 2 when 2 N is listed, and
+// takes N at run time otherwise. The second entry is the chain's own size,
+// so the lookup must go past the first.
+template <std::size_t N>
+struct ListedSplitChain : SplitChain<N> {
+  static constexpr std::size_t kStateSizes[] = {2 * N + 2, 2 * N};
+};
+
+// A chain that lists sizes, none of them its own.
+template <std::size_t N>
+struct MislistedSplitChain : SplitChain<N> {
+  static constexpr std::size_t kStateSizes[] = {2 * N + 2};
+};
+
 using testing::PlainView;
 
 struct Run {
@@ -795,13 +810,30 @@ Run run_chain(const System& system, const Events& events, std::size_t n) {
 }
 
 template <std::size_t N>
+void check_same_run(const Run& a, const Run& b) {
+  CHECK(a.stats.steps == b.stats.steps);
+  CHECK(a.stats.rejected_steps == b.stats.rejected_steps);
+  CHECK(a.stats.rhs_evaluations == b.stats.rhs_evaluations);
+  CHECK(a.stats.events_located == b.stats.events_located);
+  CHECK(a.final_state == b.final_state);
+  CHECK(a.outputs == b.outputs);
+  CHECK(a.event_times == b.event_times);
+}
+
+template <std::size_t N>
 void check_split_matches_plain() {
   static_assert(SecondOrderSplitSystem<SplitChain<N>>);
   static_assert(!SecondOrderSplitSystem<PlainView<SplitChain<N>>>);
+  static_assert(ListsStateSizes<ListedSplitChain<N>> && !ListsStateSizes<SplitChain<N>>);
   const SplitChain<N> split;
   const PlainView<SplitChain<N>> plain{split};
   const Run a = run_chain(split, split, N);  // the system is its own events: fused at FSAL
   const Run b = run_chain(plain, plain, N);
+  // Its size listed (stages unrolled), or listed wrongly (run time): the same bits.
+  const ListedSplitChain<N> listed;
+  const MislistedSplitChain<N> mislisted;
+  check_same_run<N>(run_chain(listed, listed, N), a);
+  check_same_run<N>(run_chain(mislisted, mislisted, N), a);
   CHECK(a.stats.steps == b.stats.steps);
   CHECK(a.stats.rejected_steps == b.stats.rejected_steps);
   CHECK(a.stats.rhs_evaluations == b.stats.rhs_evaluations);
@@ -817,9 +849,9 @@ void check_split_matches_plain() {
 
 TEST_CASE("A second-order split system takes the same steps to the bit as its plain right-hand side",
           "[rk45]") {
-  SECTION("7 degrees of freedom (the unrolled 14-value stages)") { check_split_matches_plain<7>(); }
-  SECTION("4 degrees of freedom (the unrolled 8-value stages)") { check_split_matches_plain<4>(); }
-  SECTION("3 degrees of freedom (stages sized at run time)") { check_split_matches_plain<3>(); }
+  SECTION("7 degrees of freedom (14 values)") { check_split_matches_plain<7>(); }
+  SECTION("4 degrees of freedom (8 values)") { check_split_matches_plain<4>(); }
+  SECTION("3 degrees of freedom (6 values)") { check_split_matches_plain<3>(); }
 }
 
 TEST_CASE("A NaN in a split system fails with the message of the plain stages", "[rk45]") {
