@@ -45,12 +45,22 @@
 #include <vector>
 
 #include "solvers/ode_system.h"
+#include "solvers/tolerance_limits.h"
 
 namespace coscad {
 
 enum class CvodeMethod { bdf, adams };
 
 struct CvodeOptions {
+  // The rtol and atol CvodeIntegrator's constructor accepts
+  // (solvers/tolerance_limits.h): finite and > 0. CVODE itself may still
+  // fail at run time on a tolerance near the rounding ("too much accuracy
+  // requested"): a failure of the run, not a refusal of the setting.
+  static constexpr ToleranceLimits kLimits{
+      .min_rtol = std::numeric_limits<double>::denorm_min(),
+      .max_rtol = std::numeric_limits<double>::max(),
+      .min_atol = std::numeric_limits<double>::denorm_min(),
+      .max_atol = std::numeric_limits<double>::max()};
   CvodeMethod method = CvodeMethod::bdf;
   double rtol = 1e-6;  // > 0
   double atol = 1e-9;  // > 0 (scalar, every component)

@@ -20,6 +20,7 @@
 
 #include "solvers/ode_system.h"
 #include "solvers/rk_messages.h"
+#include "solvers/tolerance_limits.h"
 
 namespace coscad {
 
@@ -36,6 +37,13 @@ struct ControllerDefaults {
 template <ControllerDefaults Defaults>
 struct ExplicitRkOptions {
   static constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+  // The rtol and atol the integrator accepts (solvers/tolerance_limits.h):
+  // rtol in [100 eps, largest double], atol in [0, largest double].
+  static constexpr ToleranceLimits kLimits{
+      .min_rtol = 100.0 * std::numeric_limits<double>::epsilon(),
+      .max_rtol = std::numeric_limits<double>::max(),
+      .min_atol = 0.0,
+      .max_atol = std::numeric_limits<double>::max()};
   double rtol = 1e-6;                         // relative tolerance, >= 100 eps
   double atol = 1e-9;                         // absolute tolerance, >= 0
   double max_step = kUnbounded;               // > 0; adaptive mode only
@@ -86,7 +94,7 @@ class ExplicitRkController {
     auto bad_setting = [who](const std::string& name, const std::string& rule, double value) {
       integrator_detail::bad_setting(who, name, rule, value);
     };
-    const double rtol_min = 100.0 * std::numeric_limits<double>::epsilon();
+    const double rtol_min = Options::kLimits.min_rtol;
     if (!(o.rtol >= rtol_min) || !std::isfinite(o.rtol)) {
       bad_setting("rtol",
                   "finite and >= " + integrator_detail::format_value(rtol_min) +
