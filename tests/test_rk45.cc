@@ -770,6 +770,21 @@ struct SplitChain {
   }
 };
 
+// SplitChain listing state sizes (solvers/ode_system.h, ListsStateSizes):
+// the integrator unrolls its stages for N = size / 2 when 2 N is listed, and
+// takes N at run time otherwise. The second entry is the chain's own size,
+// so the lookup must go past the first.
+template <std::size_t N>
+struct ListedSplitChain : SplitChain<N> {
+  static constexpr std::size_t kStateSizes[] = {2 * N + 2, 2 * N};
+};
+
+// A chain that lists sizes, none of them its own.
+template <std::size_t N>
+struct MislistedSplitChain : SplitChain<N> {
+  static constexpr std::size_t kStateSizes[] = {2 * N + 2};
+};
+
 using testing::PlainView;
 
 struct Run {
@@ -795,13 +810,30 @@ Run run_chain(const System& system, const Events& events, std::size_t n) {
 }
 
 template <std::size_t N>
+void check_same_run(const Run& a, const Run& b) {
+  CHECK(a.stats.steps == b.stats.steps);
+  CHECK(a.stats.rejected_steps == b.stats.rejected_steps);
+  CHECK(a.stats.rhs_evaluations == b.stats.rhs_evaluations);
+  CHECK(a.stats.events_located == b.stats.events_located);
+  CHECK(a.final_state == b.final_state);
+  CHECK(a.outputs == b.outputs);
+  CHECK(a.event_times == b.event_times);
+}
+
+template <std::size_t N>
 void check_split_matches_plain() {
   static_assert(SecondOrderSplitSystem<SplitChain<N>>);
   static_assert(!SecondOrderSplitSystem<PlainView<SplitChain<N>>>);
+  static_assert(ListsStateSizes<ListedSplitChain<N>> && !ListsStateSizes<SplitChain<N>>);
   const SplitChain<N> split;
   const PlainView<SplitChain<N>> plain{split};
   const Run a = run_chain(split, split, N);  // the system is its own events: fused at FSAL
   const Run b = run_chain(plain, plain, N);
+  // Its size listed (stages unrolled), or listed wrongly (run time): the same bits.
+  const ListedSplitChain<N> listed;
+  const MislistedSplitChain<N> mislisted;
+  check_same_run<N>(run_chain(listed, listed, N), a);
+  check_same_run<N>(run_chain(mislisted, mislisted, N), a);
   CHECK(a.stats.steps == b.stats.steps);
   CHECK(a.stats.rejected_steps == b.stats.rejected_steps);
   CHECK(a.stats.rhs_evaluations == b.stats.rhs_evaluations);
@@ -817,9 +849,9 @@ void check_split_matches_plain() {
 
 TEST_CASE("A second-order split system takes the same steps to the bit as its plain right-hand side",
           "[rk45]") {
-  SECTION("7 degrees of freedom (the unrolled 14-value stages)") { check_split_matches_plain<7>(); }
-  SECTION("4 degrees of freedom (the unrolled 8-value stages)") { check_split_matches_plain<4>(); }
-  SECTION("3 degrees of freedom (stages sized at run time)") { check_split_matches_plain<3>(); }
+  SECTION("7 degrees of freedom (14 values)") { check_split_matches_plain<7>(); }
+  SECTION("4 degrees of freedom (8 values)") { check_split_matches_plain<4>(); }
+  SECTION("3 degrees of freedom (6 values)") { check_split_matches_plain<3>(); }
 }
 
 TEST_CASE("A NaN in a split system fails with the message of the plain stages", "[rk45]") {
@@ -853,4 +885,41 @@ TEST_CASE("A NaN in a split system fails with the message of the plain stages", 
   const std::string from_split = message(split);
   CHECK_THAT(from_split, Catch::Contains("dx/dt[1] = nan") && Catch::Contains("at stage "));
   CHECK(from_split == message(plain));
+}
+
+TEST_CASE("Rk45Options::kLimits are the tolerances Rk45Integrator accepts: at each limit accepted, past it refused",
+          "[rk45]") {
+  constexpr ToleranceLimits limits = Rk45Options::kLimits;
+  auto build = [](double rtol, double atol) {
+    Rk45Options o;
+    o.rtol = rtol;
+    o.atol = atol;
+    return Rk45Integrator(o);
+  };
+  const double inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double atol = 1e-9;
+  const double rtol = 1e-6;
+  CHECK(limits.min_rtol == 100.0 * std::numeric_limits<double>::epsilon());  // 2.2e-14
+  CHECK(limits.min_atol == 0.0);
+  CHECK_NOTHROW(build(limits.min_rtol, atol));
+  CHECK_THROWS_WITH(build(std::nextafter(limits.min_rtol, -inf), atol),
+                    Catch::Contains("Rk45Integrator: rtol must be"));
+  CHECK_NOTHROW(build(limits.max_rtol, atol));
+  CHECK_THROWS_AS(build(std::nextafter(limits.max_rtol, inf), atol), std::invalid_argument);
+  CHECK_THROWS_AS(build(nan, atol), std::invalid_argument);
+  CHECK_NOTHROW(build(rtol, limits.min_atol));
+  CHECK_THROWS_WITH(build(rtol, std::nextafter(limits.min_atol, -inf)),
+                    Catch::Contains("Rk45Integrator: atol must be"));
+  CHECK_NOTHROW(build(rtol, limits.max_atol));
+  CHECK_THROWS_AS(build(rtol, std::nextafter(limits.max_atol, inf)), std::invalid_argument);
+  CHECK_THROWS_AS(build(rtol, nan), std::invalid_argument);
+  // The data's own test agrees with the constructor.
+  CHECK(limits.accepts_rtol(limits.min_rtol));
+  CHECK(!limits.accepts_rtol(std::nextafter(limits.min_rtol, -inf)));
+  CHECK(!limits.accepts_rtol(inf));
+  CHECK(!limits.accepts_rtol(nan));
+  CHECK(limits.accepts_atol(limits.min_atol));
+  CHECK(!limits.accepts_atol(std::nextafter(limits.min_atol, -inf)));
+  CHECK(!limits.accepts_atol(nan));
 }
