@@ -9,6 +9,9 @@
 
 #include "engine/case_values.h"
 #include "reference/input_error.h"
+#include "solvers/cvode_integrator.h"
+#include "solvers/dop853_integrator.h"
+#include "solvers/rk45_integrator.h"
 #include "reference/motion/motion_law.h"
 
 namespace coscad {
@@ -463,7 +466,13 @@ double solver_rtol_min(SolverMethod m) {
   // The explicit Runge-Kutta drivers refuse rtol under 100 machine epsilons
   // (Hairer's DOPRI5 and DOP853 codes do the same): below it the error
   // estimate is rounding. CVODE takes any positive rtol.
-  return m == SolverMethod::rk45 || m == SolverMethod::dop853 ? kExplicitRkRtolMin : 0.0;
+  switch (m) {
+    case SolverMethod::rk45: return Rk45Options::kLimits.min_rtol;
+    case SolverMethod::dop853: return Dop853Options::kLimits.min_rtol;
+    case SolverMethod::cvode: return CvodeOptions::kLimits.min_rtol;
+    case SolverMethod::rk4: break;
+  }
+  return 0.0;
 }
 
 void check_case(const Case& c) {
@@ -501,7 +510,7 @@ void validate_case(const Case& c) {
   if (c.solver.rtol < rtol_min) {
     throw_input_error("solver.rtol",
                       "a number in [" + format_number(rtol_min) + ", 0.1) for solver.method = " +
-                          to_string(c.solver.method) + " (100 machine epsilons, the least it accepts)",
+                          to_string(c.solver.method) + " (the least it accepts)",
                       format_number(c.solver.rtol));
   }
   if (c.lift_error.mode == LiftErrorMode::simulated) {

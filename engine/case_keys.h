@@ -70,8 +70,8 @@ std::string to_string(CvodeMethod m);
 std::string to_string(LiftErrorMode m);
 std::string to_string(Analysis a);
 
-// The least relative tolerance a solver accepts (0: any positive one).
-inline constexpr double kExplicitRkRtolMin = 100.0 * std::numeric_limits<double>::epsilon();
+// The least relative tolerance a solver accepts (its Options::kLimits;
+// 0 for RK4, which has none).
 double solver_rtol_min(SolverMethod m);
 
 // True for the keys whose values are paths of files (lift and work-load

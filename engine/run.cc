@@ -80,37 +80,37 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
   const double omega = system.derived().omega_rad_per_s;
   const double dt = c.solver.step_deg * std::numbers::pi / 180.0 / omega;
   const std::size_t per_output = static_cast<std::size_t>(std::lround(c.solver.output_step_deg / c.solver.step_deg));
-  const std::size_t steps = total_outputs * per_output;
-  std::vector<double> x = system.initial_state();
-  std::size_t index = 0;
-  double g_prev[3] = {0.0, 0.0, 0.0}, t_prev = 0.0;
-  double g[3];
-  auto observer = [&](double t, std::span<const double> state) {
-    rec.check_finite(t, state);
-    // RK4 does not locate events: a sign change of g between two steps is
-    // placed by linear interpolation (grid resolution).
-    system.values(t, state, std::span<double>(g, system.count()));
-    if (index > 0) {
-      for (std::size_t k = 0; k < 2; ++k) {
-        if ((g_prev[k] < 0.0) != (g[k] < 0.0) && g_prev[k] != 0.0) {
-          const double f = g_prev[k] / (g_prev[k] - g[k]);
-          std::vector<double> xe(state.begin(), state.end());
-          xe[0] = xe[0] - (1.0 - f) * (t - t_prev) * state[system.degrees_of_freedom()];
-          rec.event(t_prev + f * (t - t_prev), xe, k, g[k] > g_prev[k] ? 1 : -1);
-        }
-      }
-    }
-    g_prev[0] = g[0], g_prev[1] = g[1], t_prev = t;
-    if (index % per_output == 0) {
-      const std::size_t out = index / per_output;
-      if (out >= first_output && out < total_outputs) rec.sample(t, state);
-    }
-    ++index;
+  const std::size_t n = system.degrees_of_freedom();
+  Rk4Options o;
+  o.step = dt;
+  // RK4 does not locate events: a sign change of g between two steps is
+  // placed by linear interpolation of g (grid resolution), for the contact
+  // and the friction (not the lift's breaks, which RK4 steps across); the
+  // event state is the step's end with theta_c moved back to the event time
+  // by theta_c' (docs/model.md section 11.2).
+  o.located_events = CamFollowerSystem::kLiftDiscontinuityEvent;
+  o.check_finite = false;  // the recorder names the time, cam angle and last good state
+  o.event_state = [n](const Rk4EventPoint& p, std::span<double> xe) {
+    std::copy(p.state_end.begin(), p.state_end.end(), xe.begin());
+    xe[0] = xe[0] - (1.0 - p.fraction) * (p.t_end - p.t_begin) * p.state_end[n];
   };
+  // The output grid on the step times themselves (t from the step count).
+  std::vector<double> grid;
+  grid.reserve(total_outputs - first_output);
+  for (std::size_t out = first_output; out < total_outputs; ++out) {
+    grid.push_back(static_cast<double>(out * per_output) * dt);
+  }
+  const double t_end = static_cast<double>(total_outputs * per_output) * dt;
+  std::vector<double> x = system.initial_state();
+  auto observer = [&](double t, std::span<const double> state) { rec.sample(t, state); };
+  auto on_event = [&](double t, std::span<double> state, std::size_t k, int direction) {
+    rec.event(t, state, k, direction);
+  };
+  auto step_end = [&](double t, std::span<const double> state) { rec.check_finite(t, state); };
   try {
-    r.stats = Rk4Integrator{}.integrate(system, x, 0.0, dt, steps, observer);
+    r.stats = Rk4Integrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event, step_end);
   } catch (const InputError& e) {
-    // The observer sees only step ends: a stage state that overflowed
+    // The recorder sees only step ends: a stage state that overflowed
     // within a step reaches the model first (a lift-error spline refuses a
     // non-finite cam angle). That is the run diverging, not bad input.
     throw SolverFailure("solver rk4: a stage state is not finite (" + std::string(e.what()) +
