@@ -181,7 +181,28 @@ class Rk4Integrator {
     Rk4Stats stats;
     double t = t0;
     step_observer(t, std::span<const double>(x));
-    if (located > 0) integrator_detail::eval_events(events, t, x, g_old, stats);
+    // Events that are the system itself, evaluated with its right-hand side
+    // in one call (RhsWithEventValues): the values at a step's end come with
+    // the next step's first stage, one evaluation of the model fewer per
+    // step, the same numbers to the bit (the concept's promise).
+    constexpr bool kCanFuse = std::is_same_v<System, Events> && RhsWithEventValues<System>;
+    bool fused = false;
+    if constexpr (kCanFuse) {
+      fused = located > 0 && static_cast<const void*>(&system) == static_cast<const void*>(&events);
+    }
+    bool k1_ready = false;
+    auto event_values = [&](double at, std::vector<double>& g) {
+      if constexpr (kCanFuse) {
+        if (fused) {
+          system.rhs_and_values(at, std::span<const double>(x), std::span<double>(w.k1), std::span<double>(g));
+          ++stats.event_function_evaluations;
+          k1_ready = true;
+          return;
+        }
+      }
+      integrator_detail::eval_events(events, at, x, g, stats);
+    };
+    if (located > 0) event_values(t, g_old);
     std::size_t next_out = 0;
     auto report = [&](std::size_t step) {
       for (; next_out < output_steps.size() && output_steps[next_out] == step; ++next_out) {
@@ -192,17 +213,18 @@ class Rk4Integrator {
     for (std::size_t step = 0; step < total; ++step) {
       if (keep_start) std::copy(x.begin(), x.end(), x_start.begin());
       if (options_.check_finite) {
-        advance(system, x, t, s, w, FiniteChecks{t, h, x_start});
+        advance(system, x, t, s, w, FiniteChecks{t, h, x_start}, k1_ready);
       } else {
-        advance(system, x, t, s, w, NoChecks{});
+        advance(system, x, t, s, w, NoChecks{}, k1_ready);
       }
+      k1_ready = false;
       const double t_next = t0 + static_cast<double>(step + 1) * h;
       ++stats.steps;
       stats.rhs_evaluations += 4;
       if (options_.check_finite) integrator_detail::check_state(kName, x.data(), t, h, x_start);
       step_observer(t_next, std::span<const double>(x));
       if (located > 0) {
-        integrator_detail::eval_events(events, t_next, x, g_new, stats);
+        event_values(t_next, g_new);
         for (std::size_t k = 0; k < located; ++k) {
           const double ga = g_old[k];
           const double gb = g_new[k];
@@ -267,15 +289,16 @@ class Rk4Integrator {
     }
   };
 
-  // One step from (t, x), x updated in place.
+  // One step from (t, x), x updated in place; k1_ready: w.k1 already holds
+  // f(t, x) (evaluated with the event values).
   template <class Scalar, class System, class Checks>
   static void advance(const System& system, std::vector<Scalar>& x, const Scalar& t,
-                      const Steps<Scalar>& s, Work<Scalar>& w, const Checks& checks) {
+                      const Steps<Scalar>& s, Work<Scalar>& w, const Checks& checks, bool k1_ready = false) {
     const std::size_t n = x.size();
     const Scalar two(2.0);
     const Scalar t_half = t + s.half_dt;
     const Scalar t_full = t + s.dt;
-    system.rhs(t, x, w.k1);
+    if (!k1_ready) system.rhs(t, x, w.k1);
     checks.derivative(1, t, w.k1);
     for (std::size_t i = 0; i < n; ++i) w.xt[i] = x[i] + s.half_dt * w.k1[i];
     checks.state(2, w.xt);
@@ -324,14 +347,15 @@ class Rk4Integrator {
   }
 
   // j with t0 + j h = t (to within kGridUlps ulps of t), or a refusal.
-  std::size_t step_of(const std::string& name, double t, double t0) const {
+  template <class Name>
+  std::size_t step_of(const Name& name, double t, double t0) const {
     const double h = options_.step;
     const double j = std::round((t - t0) / h);
     const double on_grid = t0 + j * h;
     constexpr double kEps = std::numeric_limits<double>::epsilon();
     const double tol = kGridUlps * kEps * std::max(std::abs(t0), std::abs(t));
     if (!(j >= 0.0) || !(std::abs(on_grid - t) <= tol)) {
-      integrator_detail::bad_setting(kName, name,
+      integrator_detail::bad_setting(kName, std::string(name_text(name)),
                                      "t0 + j step for a whole j (t0 = " +
                                          integrator_detail::format_value(t0) + ", step = " +
                                          integrator_detail::format_value(h) + ")",
@@ -340,20 +364,27 @@ class Rk4Integrator {
     return static_cast<std::size_t>(j);
   }
 
+  static std::string name_text(const std::string& name) { return name; }
+  static std::string name_text(const char* name) { return name; }
+  template <class F>
+    requires std::invocable<const F&>
+  static std::string name_text(const F& name) { return name(); }
+
   // The step of each output time, after checking them (strictly increasing,
   // in [t0, t_end], each a step time).
   std::vector<std::size_t> steps_of(std::span<const double> times, double t0, double t_end) const {
     using integrator_detail::format_value;
     std::vector<std::size_t> steps(times.size());
     for (std::size_t i = 0; i < times.size(); ++i) {
-      const std::string name = "output_times[" + std::to_string(i) + "]";
+      // The name only where it is needed: this runs for every output time.
+      auto name = [i] { return "output_times[" + std::to_string(i) + "]"; };
       if (!(times[i] >= t0 && times[i] <= t_end)) {
         integrator_detail::bad_setting(
-            kName, name, "in [t0, t_end] = [" + format_value(t0) + ", " + format_value(t_end) + "]",
+            kName, name(), "in [t0, t_end] = [" + format_value(t0) + ", " + format_value(t_end) + "]",
             times[i]);
       }
       if (i > 0 && !(times[i] > times[i - 1])) {
-        integrator_detail::bad_setting(kName, name,
+        integrator_detail::bad_setting(kName, name(),
                                        "> output_times[" + std::to_string(i - 1) + "] = " +
                                            format_value(times[i - 1]) + " (strictly increasing)",
                                        times[i]);
