@@ -100,6 +100,7 @@ add_library(coscad_engine
   engine/trace_csv.cc
   engine/inspection_file.cc
   engine/lift_table_file.cc
+  engine/lift_error_csv.cc
   engine/montecarlo.cc
   engine/jump_speed.cc
   engine/distributed.cc
@@ -137,9 +138,16 @@ add_library(coscad_validation
 )
 target_link_libraries(coscad_validation PUBLIC coscad_engine PRIVATE tomlplusplus::tomlplusplus)
 
-# reports/: turns validation results into Markdown and HTML.
-add_library(coscad_reports reports/report.cc)
-target_link_libraries(coscad_reports PUBLIC coscad_validation)
+# reports/: turns results into tables, figures and pages (Markdown, HTML,
+# CSV, SVG); reads results, never calls the model.
+add_library(coscad_reports
+  reports/report.cc
+  reports/profile_writer.cc
+  reports/run_plots.cc
+  reports/figure_files.cc
+  reports/figures_script.cc
+)
+target_link_libraries(coscad_reports PUBLIC coscad_validation PRIVATE fmt::fmt)
 
 add_executable(coscad cli/main.cc cli/commands.cc cli/validate_command.cc cli/report_figures.cc)
 target_link_libraries(coscad PRIVATE coscad_engine coscad_validation coscad_reports

@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <numbers>
 #include <sstream>
 #include <unistd.h>
 
@@ -19,6 +18,7 @@
 #include "engine/case_keys.h"
 #include "engine/json_results.h"
 #include "engine/jump_speed.h"
+#include "engine/lift_error_csv.h"
 #include "engine/sweep.h"
 #include "engine/montecarlo.h"
 #include "engine/output_file.h"
@@ -28,7 +28,8 @@
 #include "reference/cam_geometry.h"
 #include "validation/studies.h"
 #include "reference/input_error.h"
-#include "reference/random_normal.h"
+#include "reports/profile_writer.h"
+#include "reports/run_plots.h"
 
 namespace coscad::cli {
 namespace {
@@ -87,55 +88,6 @@ std::string flight_text(const SimulationResult& r, std::size_t index) {
                          f.landing_force_max_N, f.landing_force_max_cam_angle_deg);
 }
 
-// The figures of one simulate run (coscad plot, simulate --plot): the trace
-// goes to DIR/traces/run.csv, the figure list to DIR/traces/index.json, and
-// reports/make_figures.py (the report's drawing code) writes
-// DIR/figures/NAME.png and .svg, and DIR/report.html shows them. Flights are marked at their drive angles,
-// the trace's cam_angle_deg axis.
-void write_plots(const std::string& dir, const std::string& csv_text, const nlohmann::json& run) {
-  nlohmann::json flights = nlohmann::json::array();
-  if (run.contains("flights")) {
-    for (const nlohmann::json& f : run["flights"]) {
-      if (f.value("landed", false)) {
-        flights.push_back({f["lift_off"]["drive_angle_deg"], f["recontact"]["drive_angle_deg"]});
-      }
-    }
-  }
-  const std::string label = run["case"]["program"]["motion"].get<std::string>() + ", " +
-                            format_number(run["case"]["speed_rpm"].get<double>()) + " rpm";
-  nlohmann::json index = nlohmann::json::array();
-  const char* kinds[][2] = {{"acceleration", "Follower and theoretical acceleration"},
-                            {"contact_force", "Contact force and pressure angle"},
-                            {"torque_speed", "Cam torque and speed"},
-                            {"lift_error", "Lift error"}};
-  for (const auto& [kind, title] : kinds) {
-    index.push_back({{"name", kind}, {"title", std::string(title) + " (" + label + ")"}, {"kind", kind},
-                     {"csv", "traces/run.csv"}, {"flights", flights}, {"svg", true},
-                     {"cycle", run["solver"]["reported_cycle"]}});
-  }
-  std::error_code ec;
-  std::filesystem::create_directories(dir + "/traces", ec);
-  if (ec) throw_input_error("--plot/--out " + dir, "a folder that can be created", ec.message());
-  write_output(dir + "/traces/run.csv", csv_text);
-  write_output(dir + "/traces/index.json", index.dump(2) + "\n");
-  const std::string log = dir + "/traces/make_figures.log";
-  const std::string command = "python3 '" + report_script(data_dir()) + "' '" + dir + "' > '" + log + "' 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    std::ifstream in(log);
-    std::stringstream text;
-    text << in.rdbuf();
-    throw std::runtime_error("plot: reports/make_figures.py failed: " + text.str());
-  }
-  // One page that shows them all (DIR/report.html).
-  std::string html = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>coscad run: " + label +
-                     "</title></head>\n<body>\n<h1>coscad simulate: " + label + "</h1>\n";
-  for (const auto& [kind, title] : kinds) {
-    html += std::string("<h2>") + title + "</h2>\n<p><img src=\"figures/" + kind + ".png\" alt=\"" + title +
-            "\" width=\"900\" height=\"500\"> <a href=\"figures/" + kind + ".svg\">SVG</a></p>\n";
-  }
-  write_output(dir + "/report.html", html + "</body></html>\n");
-}
-
 }  // namespace
 
 int run_plot(const PlotCliOptions& o) {
@@ -157,7 +109,7 @@ int run_plot(const PlotCliOptions& o) {
   if (!csv_in) throw_input_error(o.run_json + ": trace_csv", "a readable CSV beside the JSON", "'" + csv.string() + "'");
   std::stringstream csv_text;
   csv_text << csv_in.rdbuf();
-  write_plots(o.out_dir, csv_text.str(), run);
+  write_run_plots(o.out_dir, csv_text.str(), run);
   return 0;
 }
 
@@ -205,7 +157,7 @@ int run_simulate(const CommonOptions& o) {
   const std::string csv_text = o.csv.empty() && o.plot_dir.empty() ? "" : trace_csv(r);
   if (!o.csv.empty()) write_output(o.csv, csv_text);
   if (!o.json.empty()) write_output(o.json, json_text);
-  if (!o.plot_dir.empty()) write_plots(o.plot_dir, csv_text, j);
+  if (!o.plot_dir.empty()) write_run_plots(o.plot_dir, csv_text, j);
   print_program_reports(r.table_fits, r.program_warnings, o.json != "-");
   if (o.json != "-") {
     print_summary(nlohmann::json{{"criteria", j["criteria"]}});
@@ -237,29 +189,7 @@ int run_lift_error(const LiftErrorCliOptions& o) {
                       "'" + to_string(base.lift_error.mode) + "'");
   }
   const Setup setup = resolve(base);
-  std::vector<DiscreteLiftError> columns;
-  for (std::size_t i = 0; i < o.realisations; ++i) {
-    Case c = base;
-    // One realisation keeps the case's own seed; several derive theirs as
-    // montecarlo does.
-    if (o.realisations > 1) c.lift_error.spec.seed = realisation_seed(base.lift_error.spec.seed, i);
-    columns.push_back(c.lift_error.spec.seed == setup.resolved.lift_error.spec.seed
-                          ? setup.excitation.knots
-                          : with_lift_error_seed(setup, c.lift_error.spec.seed).excitation.knots);
-  }
-  const nlohmann::json cj = case_to_json(base);
-  std::string out = "# Lift-error realisations written by coscad lift-error " COSCAD_VERSION "\n";
-  out += "# mode " + to_string(base.lift_error.mode) + ", seed " + std::to_string(base.lift_error.spec.seed) + ", " +
-         std::to_string(o.realisations) + " realisation(s); case lift_error = " + cj["lift_error"].dump() + "\n";
-  out += "# program motion " + base.model.program.motion + "; columns: cam angle (deg), lift error (m) per realisation\n";
-  out += "cam_angle_deg";
-  for (std::size_t i = 0; i < columns.size(); ++i) out += ",lift_error_m_" + std::to_string(i + 1);
-  out += "\n";
-  for (std::size_t k = 0; k < columns[0].angle_rad.size(); ++k) {
-    out += format_number(std::round(columns[0].angle_rad[k] * 180.0 / std::numbers::pi * 1e9) / 1e9);
-    for (const DiscreteLiftError& e : columns) out += "," + format_number(e.error_m[k]);
-    out += "\n";
-  }
+  const std::string out = lift_error_csv(base, lift_error_realisations(setup, o.realisations));
   write_output(o.common.csv, out);
   return 0;
 }
@@ -305,48 +235,6 @@ int run_sweep_command(const SweepCliOptions& o) {
   return 0;
 }
 
-namespace {
-
-// The profile as SVG: the cam outline, its base circle, the pitch curve and
-// the roller at one cam angle, in the cam-fixed frame (x right, y up; the
-// SVG's y axis points down, hence the minus signs), in millimetres.
-std::string profile_svg(const std::vector<ProfileRow>& rows, const CamGeometry& g, const ProfileRow& at) {
-  double extent = g.base_radius_m + 2.0 * g.roller_radius_m;
-  for (const ProfileRow& r : rows) extent = std::max({extent, std::hypot(r.pitch_x_m, r.pitch_y_m) + g.roller_radius_m});
-  const double half = extent * 1e3 * 1.05;
-  auto points = [&](bool pitch) {
-    std::string p;
-    for (const ProfileRow& r : rows) {
-      const double x = (pitch ? r.pitch_x_m : r.surface_x_m) * 1e3, y = -(pitch ? r.pitch_y_m : r.surface_y_m) * 1e3;
-      p += fmt::format("{:.4f},{:.4f} ", x, y);
-    }
-    return p;
-  };
-  std::string out = fmt::format(
-      "<svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"{0:.3f} {0:.3f} {1:.3f} {1:.3f}\" width=\"600\" "
-      "height=\"600\">\n<title>cam profile (mm, cam-fixed frame; the cam turns counter-clockwise)</title>\n",
-      -half, 2.0 * half);
-  const double stroke = half / 300.0;
-  out += fmt::format("<polygon points=\"{}\" fill=\"#d8dde6\" stroke=\"#1f3b73\" stroke-width=\"{:.4f}\"/>\n",
-                     points(false), 2 * stroke);
-  out += fmt::format("<circle cx=\"0\" cy=\"0\" r=\"{:.4f}\" fill=\"none\" stroke=\"#777\" stroke-width=\"{:.4f}\" "
-                     "stroke-dasharray=\"{:.4f}\"/>\n",
-                     g.base_radius_m * 1e3, stroke, 4 * stroke);
-  out += fmt::format("<polygon points=\"{}\" fill=\"none\" stroke=\"#c0392b\" stroke-width=\"{:.4f}\" "
-                     "stroke-dasharray=\"{:.4f}\"/>\n",
-                     points(true), stroke, 6 * stroke);
-  out += fmt::format("<circle cx=\"{:.4f}\" cy=\"{:.4f}\" r=\"{:.4f}\" fill=\"none\" stroke=\"#117a65\" "
-                     "stroke-width=\"{:.4f}\"/>\n",
-                     at.pitch_x_m * 1e3, -at.pitch_y_m * 1e3, g.roller_radius_m * 1e3, 2 * stroke);
-  out += fmt::format("<circle cx=\"0\" cy=\"0\" r=\"{:.4f}\" fill=\"#000\"/>\n", 3 * stroke);
-  out += fmt::format("<text x=\"{:.3f}\" y=\"{:.3f}\" font-size=\"{:.3f}\">roller at cam angle {} deg; "
-                     "outline: cam surface, dashed: base circle and pitch curve</text>\n",
-                     -half * 0.97, -half * 0.92, half / 25.0, format_number(at.cam_angle_deg));
-  return out + "</svg>\n";
-}
-
-}  // namespace
-
 int run_profile(const ProfileCliOptions& o) {
   if (o.common.csv.empty() && o.svg.empty()) throw_input_error("profile", "--csv FILE and/or --svg FILE", "neither");
   const double per_turn = 360.0 / o.step_deg;
@@ -363,20 +251,8 @@ int run_profile(const ProfileCliOptions& o) {
   const CamGeometry g = make_cam_geometry(c.model.cam);
   const LiftProfile& lift = setup.machined_lift();
   const std::vector<ProfileRow> rows = cam_profile(g, lift, program, o.step_deg);
-  std::string csv = "# Cam profile written by coscad profile " COSCAD_VERSION "\n";
-  csv += std::string("# ") + (excitation.lift ? "machined lift (lift_error.mode " + to_string(c.lift_error.mode) + ")" : "ideal program") +
-         "; cam-fixed frame, origin on the cam axis, metres; the cam turns counter-clockwise (the pitch point runs "
-         "clockwise in this frame as the cam angle grows); follower offset e = " + format_number(g.offset_m) +
-         " m to +x; radii of curvature signed, positive convex\n";
-  csv += "cam_angle_deg,segment,pitch_x_m,pitch_y_m,surface_x_m,surface_y_m,pitch_radius_of_curvature_m,"
-         "surface_radius_of_curvature_m,pressure_angle_deg\n";
-  for (const ProfileRow& r : rows) {
-    csv += format_number(std::round(r.cam_angle_deg * 1e9) / 1e9) + "," +
-           segment_kind_name(program.segments()[r.segment].kind) + "," + format_number(r.pitch_x_m) + "," +
-           format_number(r.pitch_y_m) + "," + format_number(r.surface_x_m) + "," + format_number(r.surface_y_m) + "," +
-           format_number(r.pitch_radius_m) + "," + format_number(r.surface_radius_m) + "," +
-           format_number(r.pressure_angle_deg) + "\n";
-  }
+  const std::string csv =
+      profile_csv(rows, program, g, excitation.lift ? std::optional(c.lift_error.mode) : std::nullopt);
   const ProfileRow at = profile_row(g, lift, program, o.roller_at_deg);
   const std::string svg = o.svg.empty() ? "" : profile_svg(rows, g, at);
   if (!o.common.csv.empty()) write_output(o.common.csv, csv);

@@ -1,27 +1,19 @@
 #include "cli/report_figures.h"
 
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include "engine/case_keys.h"
 #include "engine/json_results.h"
-#include "engine/output_file.h"
 #include "engine/resources.h"
 #include "engine/run.h"
 #include "engine/trace_csv.h"
 #include "reference/input_error.h"
+#include "reports/figure_files.h"
 #include "validation/toml_strings.h"
 
 namespace coscad::cli {
 namespace {
-
-
 
 Case case_from(const std::vector<std::string>& settings) {
   Case c;
@@ -29,12 +21,11 @@ Case case_from(const std::vector<std::string>& settings) {
   return c;
 }
 
-// Runs the case and writes its trace; the index entry for make_figures.py.
-nlohmann::json cam_angle_figure(const std::string& report_dir, const FigureRequest& f) {
+// Runs the case: its trace, and the index entry's kind and reported cycle.
+FigureFile cam_angle_figure(const FigureRequest& f, bool small) {
   const SimulationResult r = simulate_case(case_from(f.settings));
-  write_output(report_dir + "/traces/" + f.name + ".csv", trace_csv(r));
-  return {{"name", f.name}, {"title", f.title}, {"kind", f.kind}, {"csv", "traces/" + f.name + ".csv"},
-          {"cycle", r.resolved.cycles}};
+  return {{f.name, f.title, "figures/" + f.name + ".png", small}, {{"kind", f.kind}, {"cycle", r.resolved.cycles}},
+          trace_csv(r)};
 }
 
 }  // namespace
@@ -49,9 +40,7 @@ std::vector<ReportFigure> make_report_figures(const std::string& data_dir, const
     throw InputError(spec + ":" + std::to_string(e.source().begin.line) + ": expected valid TOML, got " +
                      std::string(e.description()));
   }
-  std::filesystem::create_directories(report_dir + "/traces");
-  nlohmann::json index = nlohmann::json::array();
-  std::vector<ReportFigure> figures;
+  std::vector<FigureFile> figures;
   if (const toml::array* list = t["figure"].as_array()) {
     for (const toml::node& n : *list) {
       const toml::table& f = *n.as_table();
@@ -86,32 +75,17 @@ std::vector<ReportFigure> make_report_figures(const std::string& data_dir, const
                               {"axis", st["axis"].value_or(std::string("left"))}});
           }
         }
-        index.push_back({{"name", name}, {"title", title}, {"kind", kind},
-                         {"x_label", f["x_label"].value_or(std::string())}, {"x", xs}, {"series", series}});
+        figures.push_back({{name, title, "figures/" + name + ".png"},
+                           {{"kind", kind}, {"x_label", f["x_label"].value_or(std::string())}, {"x", xs},
+                            {"series", series}},
+                           ""});
       } else {
-        index.push_back(cam_angle_figure(report_dir, {name, title, kind, settings}));
+        figures.push_back(cam_angle_figure({name, title, kind, settings}, false));
       }
-      figures.push_back({name, title, "figures/" + name + ".png"});
     }
   }
-  for (const FigureRequest& f : extra) {
-    nlohmann::json entry = cam_angle_figure(report_dir, f);
-    entry["size"] = "small";
-    index.push_back(entry);
-    figures.push_back({f.name, f.title, "figures/" + f.name + ".png", true});
-  }
-  write_output(report_dir + "/traces/index.json", index.dump(2) + "\n");
-  const std::string log = report_dir + "/traces/make_figures.log";
-  const std::string command = "python3 '" + report_script(data_dir) + "' '" +
-                              report_dir + "' > '" + log + "' 2>&1";
-  if (std::system(command.c_str()) != 0) {
-    std::ifstream in(log);
-    std::stringstream text;
-    text << in.rdbuf();
-    problem = "figures not drawn: reports/make_figures.py failed: " + text.str();
-    return {};
-  }
-  return figures;
+  for (const FigureRequest& f : extra) figures.push_back(cam_angle_figure(f, true));
+  return write_figure_files(report_script(data_dir), report_dir, figures, problem);
 }
 
 }  // namespace coscad::cli

@@ -1,6 +1,6 @@
 // The data behind the report's figures (data/report/figures.toml): runs the
-// cases through the engine, writes DIR/traces/NAME.csv and
-// DIR/traces/index.json, and has reports/make_figures.py draw
+// cases through the engine; reports/figure_files.h writes DIR/traces/NAME.csv
+// and DIR/traces/index.json and has reports/make_figures.py draw
 // DIR/figures/NAME.png. The report itself only reads these files.
 #pragma once
 
