@@ -98,6 +98,7 @@ add_library(coscad_engine
   engine/json_results.cc
   engine/output_file.cc
   engine/trace_csv.cc
+  engine/csv_file.cc
   engine/inspection_file.cc
   engine/lift_table_file.cc
   engine/lift_error_csv.cc

@@ -1,11 +1,7 @@
 #include "engine/inspection_file.h"
 
-#include <charconv>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <optional>
-#include <sstream>
 
 #include "reference/input_error.h"
 
@@ -17,78 +13,7 @@ namespace {
 constexpr double kMaxErrorM = 0.01;
 constexpr double kMaxWrapGapDeg = 10.0;
 
-std::optional<double> number(const std::string& field) {
-  const auto b = field.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return std::nullopt;
-  const auto e = field.find_last_not_of(" \t\r");
-  const std::string s = field.substr(b, e - b + 1);
-  double x = 0.0;
-  auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
-  if (ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
-  return x;
-}
-
-std::string trimmed(const std::string& field) {
-  const auto b = field.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return "";
-  const auto e = field.find_last_not_of(" \t\r");
-  return field.substr(b, e - b + 1);
-}
-
 }  // namespace
-
-CsvNumbers parse_numeric_csv(const std::string& text, const std::string& source,
-                             const std::function<std::string(std::size_t)>& field_what,
-                             const std::string& fields_expected) {
-  CsvNumbers t;
-  std::istringstream in(text);
-  std::string line;
-  int number_of_line = 0;
-  bool header_allowed = true;
-  std::size_t columns = 0;
-  while (std::getline(in, line)) {
-    ++number_of_line;
-    const std::string at = source + ":" + std::to_string(number_of_line);
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#') continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(line);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(f);
-    if (header_allowed && !number(fields.empty() ? "" : fields[0])) {
-      header_allowed = false;  // one header line of names
-      for (const std::string& name : fields) t.header.push_back(trimmed(name));
-      t.header_line = number_of_line;
-      continue;
-    }
-    header_allowed = false;
-    if (fields.size() < 2) throw_input_error(at, fields_expected, std::to_string(fields.size()) + " field");
-    if (columns == 0) columns = fields.size();
-    if (fields.size() != columns) {
-      throw_input_error(at, std::to_string(columns) + " fields like the first data line",
-                        std::to_string(fields.size()));
-    }
-    CsvLine row;
-    row.line = number_of_line;
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      const auto x = number(fields[i]);
-      const std::string what = field_what(i);
-      if (!x) throw_input_error(at + ": field " + std::to_string(i + 1), what + " (a number)", "'" + fields[i] + "'");
-      if (!std::isfinite(*x)) throw_input_error(at + ": field " + std::to_string(i + 1), what + " (finite)", format_number(*x));
-      row.values.push_back(*x);
-      row.fields.push_back(trimmed(fields[i]));
-    }
-    t.lines.push_back(std::move(row));
-  }
-  return t;
-}
-
-std::string read_text_file(const std::string& path, const std::string& what) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_input_error(what + " '" + path + "'", "a readable CSV file", "no such readable file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 InspectionTable parse_inspection_text(const std::string& text, const std::string& source) {
   InspectionTable t;

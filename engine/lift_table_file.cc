@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/inspection_file.h"
+#include "engine/csv_file.h"
 #include "reference/input_error.h"
 
 namespace coscad {

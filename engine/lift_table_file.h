@@ -1,5 +1,5 @@
-// Lift tables and work-load tables as CSV files (the CSV layer of
-// inspection_file.h; docs/model.md sections 5.4 and 7.3).
+// Lift tables and work-load tables as CSV files (the numeric CSV layer of
+// engine/csv_file.h; docs/model.md sections 5.4 and 7.3).
 //
 // Lift table: a header line naming the columns, `cam_angle_deg` and `lift_m`
 // or `lift_mm`, then rows of cam angle (deg, strictly increasing, at most

@@ -51,3 +51,21 @@ TEST_CASE("malformed inspection tables are rejected with their line", "[inspecti
   REQUIRE_THROWS_WITH(read_inspection_file("/nonexistent.csv"),
                       "lift_error.file '/nonexistent.csv': expected a readable CSV file, got no such readable file");
 }
+
+TEST_CASE("the one CSV reader: byte-order mark, CRLF, trailing comma", "[inspection][input]") {
+  const std::string rows = "0,1e-6\r\n90,0\r\n180,0\r\n355,0\r\n";
+  // A UTF-8 byte-order mark before the first data line is not a header.
+  CHECK(parse_inspection_text("\xEF\xBB\xBF" + rows, "e.csv").angle_rad.size() == 5);
+  CHECK(parse_inspection_text("\xEF\xBB\xBF" "cam_angle_deg,e\r\n" + rows, "e.csv").angle_rad.size() == 5);
+  // A field is quoted trimmed (no CR of a CRLF file in the message).
+  CHECK(message_of("0,1e-6\r\n1,abc\r\n") == "errors.csv:2: field 2: expected a lift error in m (a number), got 'abc'");
+  // A trailing comma is an empty last field, as anywhere else in the line.
+  CHECK(message_of("0,1e-6,\n") == "errors.csv:1: field 3: expected a lift error in m (a number), got ''");
+  const CsvTable t = parse_csv_table("\xEF\xBB\xBF# c\nrow,label\n\n  \na, b \r\nc,\n", "t.csv");
+  CHECK(t.header == std::vector<std::string>{"row", "label"});
+  REQUIRE(t.rows.size() == 2);
+  CHECK(t.rows[0].line == 5);
+  CHECK(t.rows[0].fields == std::vector<std::string>{"a", "b"});
+  CHECK(t.rows[1].fields == std::vector<std::string>{"c", ""});
+  CHECK_THROWS_WITH(parse_csv_table("row,label\na\n", "t.csv"), "t.csv:2: expected 2 comma-separated fields, got 1");
+}

@@ -5,15 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
 #include "engine/case_keys.h"
+#include "engine/csv_file.h"
 #include "engine/json_results.h"
 #include "engine/montecarlo.h"
 #include "validation/studies.h"
@@ -25,39 +24,13 @@
 namespace coscad {
 namespace {
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) {
-    const auto b = cell.find_first_not_of(" \t\r");
-    const auto e = cell.find_last_not_of(" \t\r");
-    out.push_back(b == std::string::npos ? "" : cell.substr(b, e - b + 1));
-  }
-  if (!line.empty() && line.back() == ',') out.push_back("");  // getline drops a trailing empty field
-  return out;
-}
-
+// The transcribed table through the project's one CSV reader
+// (engine/csv_file.h): its first row is the header.
 Csv read_csv_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw_input_error("table '" + path + "'", "a readable CSV file", "no such readable file");
+  CsvTable t = parse_csv_table(read_text_file(path, "table"), path);
   Csv csv;
-  std::string line;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells = split(line);
-    if (csv.header.empty()) {
-      csv.header = cells;
-    } else if (cells.size() != csv.header.size()) {
-      throw_input_error(path + ":" + std::to_string(number),
-                        std::to_string(csv.header.size()) + " comma-separated fields",
-                        std::to_string(cells.size()));
-    } else {
-      csv.rows.push_back(cells);
-    }
-  }
+  csv.header = std::move(t.header);
+  for (CsvRow& row : t.rows) csv.rows.push_back(std::move(row.fields));
   return csv;
 }
 
