@@ -147,6 +147,7 @@ add_library(coscad_reports
   reports/run_plots.cc
   reports/figure_files.cc
   reports/figures_script.cc
+  reports/benchmark_tables.cc
 )
 target_link_libraries(coscad_reports PUBLIC coscad_validation PRIVATE fmt::fmt)
 

@@ -1,0 +1,102 @@
+#include "reports/benchmark_tables.h"
+
+#include <fstream>
+#include <optional>
+
+#include <fmt/core.h>
+
+namespace coscad {
+namespace {
+
+std::string optional_number(const std::optional<double>& v, const char* format) {
+  return v ? fmt::format(fmt::runtime(format), *v) : "";
+}
+
+}  // namespace
+
+std::vector<ReportTable> benchmark_report_tables(const BenchmarkComparison& cmp, const std::string& bench) {
+  ReportTable summary{"Summary per case",
+                      "Largest deviation: the largest |relative deviation| of a check; share of tolerance: the "
+                      "largest |difference| over the difference allowed (1 or more fails). Criteria are scored on "
+                      "the kit grid when the trace is on it, otherwise against the dense-output extrema.",
+                      {"case", "verdict", "passed", "failed", "largest deviation", "largest share of tolerance",
+                       "criteria scored on"},
+                      {}};
+  ReportTable cost{"Accuracy and cost",
+                   "Cost as submitted (CPU or wall time, steps, right-hand-side evaluations); coscad's rows are "
+                   "the kit's baseline on the machine that made the references (data/benchmark/reference/baseline.json).",
+                   {"case", "solution", "largest share of tolerance", "time s", "steps", "rhs evaluations"},
+                   {}};
+  nlohmann::json baseline;
+  if (std::ifstream in(bench + "/reference/baseline.json"); in) {
+    try {
+      baseline = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::parse_error&) {
+      baseline = nullptr;
+    }
+  }
+  for (const BenchmarkCaseSummary& s : cmp.cases) {
+    const std::string verdict = !s.submitted ? "not submitted" : s.failed ? "FAIL" : "pass";
+    summary.rows.push_back({s.name, verdict, s.submitted ? std::to_string(s.passed) : "",
+                            s.submitted ? std::to_string(s.failed) : "",
+                            s.largest_deviation ? fmt::format("{:.3g} %", 100.0 * *s.largest_deviation) : "",
+                            optional_number(s.largest_tolerance_share, "{:.3g}"), s.sampling});
+    if (s.submitted) {
+      cost.rows.push_back({s.name, "submission", optional_number(s.largest_tolerance_share, "{:.3g}"),
+                           optional_number(s.cpu_time_s, "{:.3g}"), optional_number(s.steps, "{:.0f}"),
+                           optional_number(s.rhs_evaluations, "{:.0f}")});
+    }
+    if (s.submitted && baseline.is_object() && baseline.contains(s.name)) {
+      for (const auto& [solution, b] : baseline[s.name].items()) {
+        auto num = [&](const char* k) -> std::optional<double> {
+          if (b.contains(k) && b[k].is_number()) return b[k].get<double>();
+          return std::nullopt;
+        };
+        cost.rows.push_back({s.name, "coscad " + solution, optional_number(num("largest_tolerance_share"), "{:.3g}"),
+                             optional_number(num("wall_time_s"), "{:.3g}"), optional_number(num("steps"), "{:.0f}"),
+                             optional_number(num("rhs_evaluations"), "{:.0f}")});
+      }
+    }
+  }
+  return {summary, cost};
+}
+
+
+std::string benchmark_case_summary(const BenchmarkComparison& cmp, bool require_all) {
+  std::string text = "case summary:\n";
+  std::size_t missing = 0;
+  for (const BenchmarkCaseSummary& s : cmp.cases) {
+    if (!s.submitted) ++missing;
+    text += fmt::format("  {:<28} {}\n", s.name,
+                        !s.submitted ? (require_all ? "not submitted (fails: --require-all)" : "not submitted")
+                                     : fmt::format("{} passed, {} failed, largest share of tolerance {}", s.passed,
+                                                   s.failed, optional_number(s.largest_tolerance_share, "{:.3g}")));
+  }
+  if (missing) text += fmt::format("{} of {} cases not submitted\n", missing, cmp.cases.size());
+  return text;
+}
+
+nlohmann::json benchmark_cases_json(const BenchmarkComparison& cmp) {
+  std::size_t missing = 0;
+  nlohmann::json cases = nlohmann::json::array();
+  for (const BenchmarkCaseSummary& s : cmp.cases) {
+    nlohmann::json c{{"name", s.name}, {"submitted", s.submitted}};
+    if (s.submitted) {
+      c["passed"] = s.passed;
+      c["failed"] = s.failed;
+      c["sampling"] = s.sampling;
+      if (s.largest_deviation) c["largest_deviation"] = *s.largest_deviation;
+      if (s.largest_tolerance_share) c["largest_tolerance_share"] = *s.largest_tolerance_share;
+      nlohmann::json cost = nlohmann::json::object();
+      if (s.cpu_time_s) cost["cpu_time_s"] = *s.cpu_time_s;
+      if (s.steps) cost["steps"] = *s.steps;
+      if (s.rhs_evaluations) cost["rhs_evaluations"] = *s.rhs_evaluations;
+      if (!cost.empty()) c["cost"] = cost;
+    }
+    if (!s.submitted) ++missing;
+    cases.push_back(c);
+  }
+  return {{"cases", cases}, {"not_submitted", missing}};
+}
+
+}  // namespace coscad
