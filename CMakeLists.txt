@@ -149,7 +149,7 @@ add_library(coscad_reports
   reports/figures_script.cc
   reports/benchmark_tables.cc
 )
-target_link_libraries(coscad_reports PUBLIC coscad_validation PRIVATE fmt::fmt)
+target_link_libraries(coscad_reports PUBLIC coscad_validation)
 
 add_executable(coscad cli/main.cc cli/commands.cc cli/validate_command.cc cli/report_figures.cc)
 target_link_libraries(coscad PRIVATE coscad_engine coscad_validation coscad_reports

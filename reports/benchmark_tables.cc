@@ -3,13 +3,13 @@
 #include <fstream>
 #include <optional>
 
-#include <fmt/core.h>
+#include "reports/printf_string.h"
 
 namespace coscad {
 namespace {
 
-std::string optional_number(const std::optional<double>& v, const char* format) {
-  return v ? fmt::format(fmt::runtime(format), *v) : "";
+[[gnu::format(printf, 2, 0)]] std::string optional_number(const std::optional<double>& v, const char* format) {
+  return v ? printf_string(format, *v) : "";
 }
 
 }  // namespace
@@ -39,12 +39,12 @@ std::vector<ReportTable> benchmark_report_tables(const BenchmarkComparison& cmp,
     const std::string verdict = !s.submitted ? "not submitted" : s.failed ? "FAIL" : "pass";
     summary.rows.push_back({s.name, verdict, s.submitted ? std::to_string(s.passed) : "",
                             s.submitted ? std::to_string(s.failed) : "",
-                            s.largest_deviation ? fmt::format("{:.3g} %", 100.0 * *s.largest_deviation) : "",
-                            optional_number(s.largest_tolerance_share, "{:.3g}"), s.sampling});
+                            s.largest_deviation ? printf_string("%.3g %%", 100.0 * *s.largest_deviation) : "",
+                            optional_number(s.largest_tolerance_share, "%.3g"), s.sampling});
     if (s.submitted) {
-      cost.rows.push_back({s.name, "submission", optional_number(s.largest_tolerance_share, "{:.3g}"),
-                           optional_number(s.cpu_time_s, "{:.3g}"), optional_number(s.steps, "{:.0f}"),
-                           optional_number(s.rhs_evaluations, "{:.0f}")});
+      cost.rows.push_back({s.name, "submission", optional_number(s.largest_tolerance_share, "%.3g"),
+                           optional_number(s.cpu_time_s, "%.3g"), optional_number(s.steps, "%.0f"),
+                           optional_number(s.rhs_evaluations, "%.0f")});
     }
     if (s.submitted && baseline.is_object() && baseline.contains(s.name)) {
       for (const auto& [solution, b] : baseline[s.name].items()) {
@@ -52,9 +52,9 @@ std::vector<ReportTable> benchmark_report_tables(const BenchmarkComparison& cmp,
           if (b.contains(k) && b[k].is_number()) return b[k].get<double>();
           return std::nullopt;
         };
-        cost.rows.push_back({s.name, "coscad " + solution, optional_number(num("largest_tolerance_share"), "{:.3g}"),
-                             optional_number(num("wall_time_s"), "{:.3g}"), optional_number(num("steps"), "{:.0f}"),
-                             optional_number(num("rhs_evaluations"), "{:.0f}")});
+        cost.rows.push_back({s.name, "coscad " + solution, optional_number(num("largest_tolerance_share"), "%.3g"),
+                             optional_number(num("wall_time_s"), "%.3g"), optional_number(num("steps"), "%.0f"),
+                             optional_number(num("rhs_evaluations"), "%.0f")});
       }
     }
   }
@@ -67,12 +67,13 @@ std::string benchmark_case_summary(const BenchmarkComparison& cmp, bool require_
   std::size_t missing = 0;
   for (const BenchmarkCaseSummary& s : cmp.cases) {
     if (!s.submitted) ++missing;
-    text += fmt::format("  {:<28} {}\n", s.name,
-                        !s.submitted ? (require_all ? "not submitted (fails: --require-all)" : "not submitted")
-                                     : fmt::format("{} passed, {} failed, largest share of tolerance {}", s.passed,
-                                                   s.failed, optional_number(s.largest_tolerance_share, "{:.3g}")));
+    const std::string verdict =
+        !s.submitted ? (require_all ? "not submitted (fails: --require-all)" : "not submitted")
+                     : printf_string("%zu passed, %zu failed, largest share of tolerance %s", s.passed, s.failed,
+                                     optional_number(s.largest_tolerance_share, "%.3g").c_str());
+    text += printf_string("  %-28s %s\n", s.name.c_str(), verdict.c_str());
   }
-  if (missing) text += fmt::format("{} of {} cases not submitted\n", missing, cmp.cases.size());
+  if (missing) text += printf_string("%zu of %zu cases not submitted\n", missing, cmp.cases.size());
   return text;
 }
 
