@@ -101,8 +101,10 @@ add_library(coscad_engine
   engine/json_results.cc
   engine/output_file.cc
   engine/trace_csv.cc
+  engine/csv_file.cc
   engine/inspection_file.cc
   engine/lift_table_file.cc
+  engine/lift_error_csv.cc
   engine/montecarlo.cc
   engine/jump_speed.cc
   engine/distributed.cc
@@ -140,8 +142,16 @@ add_library(coscad_validation
 )
 target_link_libraries(coscad_validation PUBLIC coscad_engine PRIVATE tomlplusplus::tomlplusplus)
 
-# reports/: turns validation results into Markdown and HTML.
-add_library(coscad_reports reports/report.cc)
+# reports/: turns results into tables, figures and pages (Markdown, HTML,
+# CSV, SVG); reads results, never calls the model.
+add_library(coscad_reports
+  reports/report.cc
+  reports/profile_writer.cc
+  reports/run_plots.cc
+  reports/figure_files.cc
+  reports/figures_script.cc
+  reports/benchmark_tables.cc
+)
 target_link_libraries(coscad_reports PUBLIC coscad_validation)
 
 add_executable(coscad cli/main.cc cli/commands.cc cli/validate_command.cc cli/report_figures.cc)
