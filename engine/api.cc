@@ -22,7 +22,10 @@ CaseNode to_node(const nlohmann::json& v, const std::string& source) {
   else if (v.is_string()) n.kind = CaseNode::Kind::value, n.value = v.get<std::string>();
   else if (v.is_object()) {
     n.kind = CaseNode::Kind::table;
-    for (auto it = v.begin(); it != v.end(); ++it) n.entries.emplace_back(it.key(), to_node(*it, source));
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      n.entries.push_back(to_node(*it, source));
+      n.entries.back().name = it.key();
+    }
   } else if (v.is_array()) {
     std::vector<double> numbers;
     bool all_numbers = true;

@@ -30,7 +30,10 @@ CaseNode to_node(const toml::node& node, const std::string& source) {
   else if (auto v = node.as_string()) n.kind = CaseNode::Kind::value, n.value = v->get();
   else if (auto t = node.as_table()) {
     n.kind = CaseNode::Kind::table;
-    for (const auto& [k, child] : *t) n.entries.emplace_back(std::string(k.str()), to_node(child, source));
+    for (const auto& [k, child] : *t) {
+      n.entries.push_back(to_node(child, source));
+      n.entries.back().name = std::string(k.str());
+    }
   } else if (auto a = node.as_array()) {
     std::vector<double> numbers;
     bool all_numbers = true;
@@ -103,7 +106,10 @@ void load_case_text(Case& c, const std::string& text, const std::string& source,
   CaseNode root;
   root.kind = CaseNode::Kind::table;
   root.where = source;
-  for (const auto& [k, child] : table) root.entries.emplace_back(std::string(k.str()), to_node(child, source));
+  for (const auto& [k, child] : table) {
+    root.entries.push_back(to_node(child, source));
+    root.entries.back().name = std::string(k.str());
+  }
   apply_case_tree(c, root, base_dir);
 }
 

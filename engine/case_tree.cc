@@ -39,7 +39,8 @@ void apply_segments(Case& c, const CaseNode& list, const std::string& base_dir) 
     const std::string at = element.where + ": program.segment[" + std::to_string(index + 1) + "]";
     if (element.kind != CaseNode::Kind::table) throw_input_error(at, "[[program.segment]] tables", "a non-table element");
     if (element.entries.empty()) throw_input_error(at, "kind and end_deg", "an empty table");
-    for (const auto& [field, value] : element.entries) {
+    for (const CaseNode& value : element.entries) {
+      const std::string& field = value.name;
       CaseValue v = scalar(value, "program.segment." + field);
       if (is_path_key("program.segment." + field)) v = located(v, base_dir);
       apply_segment_value(c, index, field, v, value.where);
@@ -48,8 +49,8 @@ void apply_segments(Case& c, const CaseNode& list, const std::string& base_dir) 
 }
 
 void apply_table(Case& c, const CaseNode& table, const std::string& prefix, const std::string& base_dir) {
-  for (const auto& [name, node] : table.entries) {
-    const std::string key = prefix + name;
+  for (const CaseNode& node : table.entries) {
+    const std::string key = prefix + node.name;
     if (key == "program.segment") {
       apply_segments(c, node, base_dir);
       continue;

@@ -8,7 +8,6 @@
 #pragma once
 
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "engine/case.h"
@@ -21,7 +20,8 @@ struct CaseNode {
   Kind kind = Kind::other;
   std::string where;  // where it was written: "case.toml:12", or "case"
   CaseValue value;    // Kind::value
-  std::vector<std::pair<std::string, CaseNode>> entries;  // Kind::table, in document order
+  std::string name;               // its key in the table that holds it
+  std::vector<CaseNode> entries;  // Kind::table, in document order
   std::vector<CaseNode> items;                            // Kind::list
   std::string what;  // Kind::other: what it is, for the message ("a date", "null")
 };

@@ -47,7 +47,9 @@ std::vector<ReportTable> benchmark_report_tables(const BenchmarkComparison& cmp,
                            optional_number(s.rhs_evaluations, "%.0f")});
     }
     if (s.submitted && baseline.is_object() && baseline.contains(s.name)) {
-      for (const auto& [solution, b] : baseline[s.name].items()) {
+      for (const auto& item : baseline[s.name].items()) {
+        const std::string solution = item.key();
+        const auto& b = item.value();  // a reference a lambda can capture (clang 14: not a structured binding)
         auto num = [&](const char* k) -> std::optional<double> {
           if (b.contains(k) && b[k].is_number()) return b[k].get<double>();
           return std::nullopt;
