@@ -1,7 +1,7 @@
-// Running a case end to end: build the model from reference/, integrate it
-// with a solver from solvers/, keep the reported (last) cam cycle on the
-// output grid, and compute the criteria. The command line and the
-// validation suites both go through here.
+// Running a case end to end: the model of a resolved setup (engine/setup.h)
+// integrated with a solver from solvers/, the reported (last) cam cycle
+// kept on the output grid, and the criteria computed. The command line, the
+// Python module and the validation suites all go through here.
 #pragma once
 
 #include <array>
