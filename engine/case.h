@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <optional>
 
@@ -48,6 +49,18 @@ struct LiftErrorCase {
   std::string reference_motion = "program";
 };
 
+// The files a case names (the path-valued keys, engine/case_keys.h:
+// is_path_key), as given: resolve() reads them (engine/setup.h); the model
+// receives their rows, never a path.
+struct CaseFiles {
+  std::string program_table;                // program.table_file
+  // program.segment.N.table_file by segment ("": none), kept aligned with
+  // model.program.segments by the case walker and apply_segment_value (set
+  // it too when replacing the segments by hand).
+  std::vector<std::string> segment_tables;
+  std::string work_load;                    // follower.work_load_file
+};
+
 struct Case {
   CamFollowerParameters model = thesis_basic_parameters();
   int cycles = 3;  // Tables 6.2 onwards report the third cycle
@@ -61,6 +74,7 @@ struct Case {
   // table without them finds its own from the fitted lift; with them, an
   // empty list is refused.
   bool program_segments_given = false;
+  CaseFiles files;
 };
 
 // SM in effect for the case's lift-error mode.

@@ -107,10 +107,10 @@ const std::vector<KeyDef>& registry() {
                "path of a lift table CSV, columns cam_angle_deg and lift_m or lift_mm, for program.motion = table; relative to the case file",
                {}, {}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) {
-        c.model.program.table_file = std::get<std::string>(v);
+        c.files.program_table = std::get<std::string>(v);
         c.model.program.table.reset();
       };
-      d.get = [](const Case& c) -> CaseValue { return c.model.program.table_file; };
+      d.get = [](const Case& c) -> CaseValue { return c.files.program_table; };
       k.push_back(d);
     }
     k.push_back(optional_number("program.table_smoothing", "(dimensionless chi-square bound of the table fit)",
@@ -173,11 +173,11 @@ const std::vector<KeyDef>& registry() {
                "path of a work-load CSV, columns cam_angle_deg and work_load_N, added to F_w; relative to the case file",
                {}, {}, "F_w(theta)", {}, {}};
       d.set = [](Case& c, const CaseValue& v) {
-        c.model.follower.work_load_file = std::get<std::string>(v);
+        c.files.work_load = std::get<std::string>(v);
         c.model.follower.work_load_table_deg.clear();
         c.model.follower.work_load_table_N.clear();
       };
-      d.get = [](const Case& c) -> CaseValue { return c.model.follower.work_load_file; };
+      d.get = [](const Case& c) -> CaseValue { return c.files.work_load; };
       k.push_back(d);
     }
     k.push_back(number("spring.stiffness_N_per_m", "N/m", positive(1e10), "K_rs",
@@ -321,11 +321,9 @@ const std::vector<SegmentField>& segment_fields() {
        [](const SegmentSpec& s) -> V { return CaseValue(s.polynomial_coefficients); }},
       {"table_file", Type::text, "path of this segment's lift table CSV, motion = table; relative to the case file", {}, {},
        "none",
-       [](SegmentSpec& s, const CaseValue& v) {
-         s.table_file = std::get<std::string>(v);
-         s.table.reset();
-       },
-       [](const SegmentSpec& s) -> V { return CaseValue(s.table_file); }},
+       // A path: kept with the case's files (Case::files), set by apply_segment_value.
+       [](SegmentSpec& s, const CaseValue&) { s.table.reset(); },
+       nullptr},
       {"table_smoothing", Type::number, "(dimensionless)", {0.0, 1e9, false, false}, {}, "program.table_smoothing",
        [](SegmentSpec& s, const CaseValue& v) { s.table_smoothing = std::get<double>(v); },
        [](const SegmentSpec& s) -> V { return s.table_smoothing ? V(CaseValue(*s.table_smoothing)) : V(); }},
@@ -411,6 +409,11 @@ void apply_segment_value(Case& c, std::size_t index, const std::string& field,
   if (index == segments.size()) segments.emplace_back();
   c.program_segments_given = true;
   f->set(segments[index], v);
+  if (f->name == "table_file") {
+    std::vector<std::string>& files = c.files.segment_tables;
+    if (files.size() < segments.size()) files.resize(segments.size());
+    files[index] = std::get<std::string>(v);
+  }
 }
 
 void apply_assignment(Case& c, std::string_view assignment) {
@@ -488,6 +491,7 @@ void check_case(const Case& c) {
   const auto& segments = c.model.program.segments;
   for (std::size_t i = 0; i < segments.size(); ++i) {
     for (const SegmentField& f : segment_fields()) {
+      if (!f.get) continue;  // a path: any text
       if (const auto v = f.get(segments[i])) {
         checked("program.segment[" + std::to_string(i + 1) + "]." + f.name, f.type, f.unit, f.range, f.choices, *v);
       }

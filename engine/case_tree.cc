@@ -33,6 +33,7 @@ void apply_segments(Case& c, const CaseNode& list, const std::string& base_dir) 
                       "a single value");
   }
   c.model.program.segments.clear();
+  c.files.segment_tables.clear();
   c.program_segments_given = true;
   for (std::size_t index = 0; index < list.items.size(); ++index) {
     const CaseNode& element = list.items[index];

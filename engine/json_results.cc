@@ -76,12 +76,15 @@ nlohmann::json case_to_json(const Case& c) {
     }())] = jv;
   }
   nlohmann::json segments = nlohmann::json::array();
-  for (const SegmentSpec& s : c.model.program.segments) {
+  for (std::size_t i = 0; i < c.model.program.segments.size(); ++i) {
+    const SegmentSpec& s = c.model.program.segments[i];
     nlohmann::json seg{{"kind", segment_kind_name(s.kind)}, {"end_deg", s.end_deg}};
     if (!s.motion.empty()) seg["motion"] = s.motion;
     if (s.lift_m != 0.0) seg["lift_m"] = s.lift_m;
     if (!s.polynomial_coefficients.empty()) seg["polynomial_coefficients"] = s.polynomial_coefficients;
-    if (!s.table_file.empty()) seg["table_file"] = s.table_file;
+    if (i < c.files.segment_tables.size() && !c.files.segment_tables[i].empty()) {
+      seg["table_file"] = c.files.segment_tables[i];
+    }
     if (s.table_smoothing) seg["table_smoothing"] = *s.table_smoothing;
     if (s.work_load_N) seg["work_load_N"] = *s.work_load_N;
     segments.push_back(seg);

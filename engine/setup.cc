@@ -18,14 +18,16 @@ namespace {
 ProgramSpec program_spec(const Case& c) {
   ProgramSpec spec = c.model.program;
   if (spec.motion == "table" && !c.program_segments_given) spec.segments.clear();
-  if (!spec.table_file.empty() && !spec.table) {
-    spec.table = std::make_shared<const LiftTable>(read_lift_table_file(spec.table_file, "program.table_file"));
+  const CaseFiles& files = c.files;
+  if (!files.program_table.empty() && !spec.table) {
+    spec.table = std::make_shared<const LiftTable>(read_lift_table_file(files.program_table, "program.table_file"));
   }
-  for (std::size_t i = 0; i < spec.segments.size(); ++i) {
+  for (std::size_t i = 0; i < spec.segments.size() && i < files.segment_tables.size(); ++i) {
     SegmentSpec& s = spec.segments[i];
-    if (!s.table_file.empty() && !s.table) {
+    const std::string& file = files.segment_tables[i];
+    if (!file.empty() && !s.table) {
       s.table = std::make_shared<const LiftTable>(
-          read_lift_table_file(s.table_file, "program.segment[" + std::to_string(i + 1) + "].table_file"));
+          read_lift_table_file(file, "program.segment[" + std::to_string(i + 1) + "].table_file"));
     }
   }
   return spec;
@@ -37,9 +39,9 @@ CamFollowerParameters model_parameters(const Case& c, const ProgramSpec& spec) {
   CamFollowerParameters p = c.model;
   p.program = spec;
   FollowerParameters& f = p.follower;
-  if (!f.work_load_file.empty() && f.work_load_table_deg.empty()) {
-    const WorkLoadTable w =
-        parse_work_load_text(read_text_file(f.work_load_file, "follower.work_load_file"), f.work_load_file);
+  const std::string& file = c.files.work_load;
+  if (!file.empty() && f.work_load_table_deg.empty()) {
+    const WorkLoadTable w = parse_work_load_text(read_text_file(file, "follower.work_load_file"), file);
     f.work_load_table_deg = w.angle_deg;
     f.work_load_table_N = w.load_N;
   }
@@ -59,13 +61,11 @@ std::shared_ptr<const CamProgram> shape_program(const Case& c, const std::shared
     // the law program closed (micrometres, immaterial to the shape).
     spec.segments = ideal->segment_specs();
     spec.table.reset();
-    spec.table_file.clear();
     double closure = 0.0;
     std::size_t last_move = spec.segments.size();
     for (std::size_t i = 0; i < spec.segments.size(); ++i) {
       SegmentSpec& s = spec.segments[i];
       s.table.reset();
-      s.table_file.clear();
       s.lift_m = ideal->segments()[i].travel_m;
       if (s.kind == SegmentKind::dwell) continue;
       closure += s.kind == SegmentKind::rise ? s.lift_m : -s.lift_m;

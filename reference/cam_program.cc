@@ -191,9 +191,9 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
         throw_input_error(key + ".lift_m", "no travel of its own (program.motion = table: the table sets it)",
                           format_number(s.lift_m));
       }
-      if (s.table || !s.table_file.empty()) {
+      if (s.table) {
         throw_input_error(key + ".table_file", "no table of its own (program.motion = table reads program.table_file)",
-                          "'" + s.table_file + "'");
+                          "'" + s.table->source + "'");
       }
     }
     if (spec.segments.empty()) add_segments_from_table(spec);

@@ -39,8 +39,7 @@ struct SegmentSpec {
   double lift_m = 0.0;    // travel of a rise or return; 0: the program's lift
   // user_polynomial of this segment; empty: the program's coefficients.
   std::vector<double> polynomial_coefficients;
-  // motion "table": the file (resolved by the engine) and its rows.
-  std::string table_file;
+  // motion "table": its rows (the engine reads the file the case names).
   std::shared_ptr<const LiftTable> table;
   std::optional<double> table_smoothing;  // SM; unset: the program's, else the rows
   std::optional<double> work_load_N;      // F_w on this segment; unset: the follower's
@@ -54,8 +53,7 @@ struct ProgramSpec {
   // A law program needs at least one; a whole-cam table without any finds
   // its own (dwell, rise, return from the fitted lift).
   std::vector<SegmentSpec> segments;
-  std::string table_file;
-  std::shared_ptr<const LiftTable> table;
+  std::shared_ptr<const LiftTable> table;  // motion "table": the rows (read by the engine)
   std::optional<double> table_smoothing;   // SM; unset: the number of rows
   std::optional<double> table_rounding_m;  // q; unset: read off the decimals
 };

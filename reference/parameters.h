@@ -57,7 +57,6 @@ struct FollowerParameters {
   // (program.segment.N.work_load_N) where one is given, else work_load_N,
   // plus the work-load table at theta (periodic, linear between rows).
   double work_load_N = 0.0;
-  std::string work_load_file;               // the table's file (engine)
   std::vector<double> work_load_table_deg;  // its rows: cam angle [deg] ...
   std::vector<double> work_load_table_N;    // ... and load [N]
 };

@@ -317,7 +317,7 @@ TEST_CASE("a whole-cam table program refuses a segment's own motion, travel or t
   apply_assignment(c, "program.motion=table");
   apply_assignment(c, std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv");
   c.model.program.table =
-      std::make_shared<const LiftTable>(read_lift_table_file(c.model.program.table_file, "program.table_file"));
+      std::make_shared<const LiftTable>(read_lift_table_file(c.files.program_table, "program.table_file"));
   c.model.program.segments = {{SegmentKind::dwell, 60.0},
                               {SegmentKind::rise, 180.0, "cycloidal"},
                               {SegmentKind::fall, 300.0},

@@ -107,7 +107,7 @@ TEST_CASE("a whole-cam table with an empty segment list is refused as the case f
   });
   Case c;
   c.model.program.motion = "table";
-  c.model.program.table_file = kValveTable;
+  c.files.program_table = kValveTable;
   c.model.program.segments.clear();
   c.program_segments_given = true;
   CHECK(resolve_message(c) == from_file);

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/csv_file.h"
 #include "engine/json_results.h"
 #include "reference/input_error.h"
 
@@ -40,17 +41,14 @@ Trace read_trace(const fs::path& path) {
   std::ifstream in(path);
   if (!in || !fs::is_regular_file(path)) throw_input_error(path.string(), "a readable trace CSV", "no such readable file");
   Trace t;
-  std::string line;
+  std::stringstream text;
+  text << in.rdbuf();
   std::vector<std::string> header;
-  int number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+  // The project's one CSV reader (engine/csv_file.h): comments, blank lines,
+  // a byte-order mark and CR handled as for every other table.
+  for (const CsvRow& row : csv_rows(text.str())) {
+    const int number = row.line;
+    const std::vector<std::string>& cells = row.fields;
     if (header.empty()) {
       header = cells;
       std::vector<std::string> needed = kTraceColumns;
