@@ -29,6 +29,9 @@ struct KeyDef {
   std::string symbol;
   std::function<void(Case&, const CaseValue&)> set;
   std::function<CaseValue(const Case&)> get;
+  // The range binds what a case file or --set gives; a Case field of this
+  // key's C++ type holds only valid values (check_case skips it).
+  bool any_stored_value_valid = false;
 };
 
 using Ref = std::function<double&(Case&)>;
@@ -219,6 +222,9 @@ const std::vector<KeyDef>& registry() {
     }
     {
       KeyDef d{"lift_error.seed", Type::integer, "", {0.0, 9007199254740992.0, false, false}, {}, "", {}, {}};
+      // Every std::uint64_t is a seed (Monte Carlo derives its own); 2^53 is
+      // only what a case file's number carries exactly.
+      d.any_stored_value_valid = true;
       d.set = [](Case& c, const CaseValue& v) {
         c.lift_error.spec.seed = static_cast<std::uint64_t>(std::get<double>(v));
       };
@@ -481,9 +487,7 @@ double solver_rtol_min(SolverMethod m) {
 void check_case(const Case& c) {
   // Every key as a case file would give it: the same ranges and messages.
   for (const KeyDef& d : registry()) {
-    // Every std::uint64_t is a seed (Monte Carlo derives its own); the key's
-    // bound 2^53 is only what a case file's number carries exactly.
-    if (d.key == "lift_error.seed") continue;
+    if (d.any_stored_value_valid) continue;
     const CaseValue value = d.get(c);
     if (std::holds_alternative<std::string>(value) && d.type != Type::text) continue;  // an unset optional number
     checked(d.key, d.type, d.unit, d.range, d.choices, value);

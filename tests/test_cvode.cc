@@ -4,6 +4,8 @@
 // failures reported with the setting, time and state.
 #include <catch2/catch.hpp>
 
+#include "tests/tolerance_limit_checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -389,36 +391,7 @@ TEST_CASE("CVODE crosses a follower held in its guide without chatter, on every 
 TEST_CASE("CvodeOptions::kLimits are the tolerances CvodeIntegrator accepts: at each limit accepted, past it refused",
           "[cvode]") {
   constexpr ToleranceLimits limits = CvodeOptions::kLimits;
-  auto build = [](double rtol, double atol) {
-    CvodeOptions o;
-    o.rtol = rtol;
-    o.atol = atol;
-    return CvodeIntegrator(o);
-  };
-  const double inf = std::numeric_limits<double>::infinity();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double atol = 1e-9;
-  const double rtol = 1e-6;
   CHECK(limits.min_rtol == std::numeric_limits<double>::denorm_min());  // "> 0"
   CHECK(limits.min_atol == std::numeric_limits<double>::denorm_min());
-  CHECK_NOTHROW(build(limits.min_rtol, atol));
-  CHECK_THROWS_WITH(build(std::nextafter(limits.min_rtol, -inf), atol),
-                    Catch::Contains("CvodeIntegrator: rtol must be"));
-  CHECK_NOTHROW(build(limits.max_rtol, atol));
-  CHECK_THROWS_AS(build(std::nextafter(limits.max_rtol, inf), atol), std::invalid_argument);
-  CHECK_THROWS_AS(build(nan, atol), std::invalid_argument);
-  CHECK_NOTHROW(build(rtol, limits.min_atol));
-  CHECK_THROWS_WITH(build(rtol, std::nextafter(limits.min_atol, -inf)),
-                    Catch::Contains("CvodeIntegrator: atol must be"));
-  CHECK_NOTHROW(build(rtol, limits.max_atol));
-  CHECK_THROWS_AS(build(rtol, std::nextafter(limits.max_atol, inf)), std::invalid_argument);
-  CHECK_THROWS_AS(build(rtol, nan), std::invalid_argument);
-  // The data's own test agrees with the constructor.
-  CHECK(limits.accepts_rtol(limits.min_rtol));
-  CHECK(!limits.accepts_rtol(std::nextafter(limits.min_rtol, -inf)));
-  CHECK(!limits.accepts_rtol(inf));
-  CHECK(!limits.accepts_rtol(nan));
-  CHECK(limits.accepts_atol(limits.min_atol));
-  CHECK(!limits.accepts_atol(std::nextafter(limits.min_atol, -inf)));
-  CHECK(!limits.accepts_atol(nan));
+  testing::check_tolerance_limits<CvodeIntegrator, CvodeOptions>("CvodeIntegrator");
 }

@@ -3,6 +3,8 @@
 // zeros, impacts, touches), bad settings, hard failures and work statistics.
 #include <catch2/catch.hpp>
 
+#include "tests/tolerance_limit_checks.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -890,36 +892,7 @@ TEST_CASE("A NaN in a split system fails with the message of the plain stages", 
 TEST_CASE("Rk45Options::kLimits are the tolerances Rk45Integrator accepts: at each limit accepted, past it refused",
           "[rk45]") {
   constexpr ToleranceLimits limits = Rk45Options::kLimits;
-  auto build = [](double rtol, double atol) {
-    Rk45Options o;
-    o.rtol = rtol;
-    o.atol = atol;
-    return Rk45Integrator(o);
-  };
-  const double inf = std::numeric_limits<double>::infinity();
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double atol = 1e-9;
-  const double rtol = 1e-6;
   CHECK(limits.min_rtol == 100.0 * std::numeric_limits<double>::epsilon());  // 2.2e-14
   CHECK(limits.min_atol == 0.0);
-  CHECK_NOTHROW(build(limits.min_rtol, atol));
-  CHECK_THROWS_WITH(build(std::nextafter(limits.min_rtol, -inf), atol),
-                    Catch::Contains("Rk45Integrator: rtol must be"));
-  CHECK_NOTHROW(build(limits.max_rtol, atol));
-  CHECK_THROWS_AS(build(std::nextafter(limits.max_rtol, inf), atol), std::invalid_argument);
-  CHECK_THROWS_AS(build(nan, atol), std::invalid_argument);
-  CHECK_NOTHROW(build(rtol, limits.min_atol));
-  CHECK_THROWS_WITH(build(rtol, std::nextafter(limits.min_atol, -inf)),
-                    Catch::Contains("Rk45Integrator: atol must be"));
-  CHECK_NOTHROW(build(rtol, limits.max_atol));
-  CHECK_THROWS_AS(build(rtol, std::nextafter(limits.max_atol, inf)), std::invalid_argument);
-  CHECK_THROWS_AS(build(rtol, nan), std::invalid_argument);
-  // The data's own test agrees with the constructor.
-  CHECK(limits.accepts_rtol(limits.min_rtol));
-  CHECK(!limits.accepts_rtol(std::nextafter(limits.min_rtol, -inf)));
-  CHECK(!limits.accepts_rtol(inf));
-  CHECK(!limits.accepts_rtol(nan));
-  CHECK(limits.accepts_atol(limits.min_atol));
-  CHECK(!limits.accepts_atol(std::nextafter(limits.min_atol, -inf)));
-  CHECK(!limits.accepts_atol(nan));
+  testing::check_tolerance_limits<Rk45Integrator, Rk45Options>("Rk45Integrator");
 }
