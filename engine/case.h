@@ -74,8 +74,19 @@ struct Case {
   // table without them finds its own from the fitted lift; with them, an
   // empty list is refused.
   bool program_segments_given = false;
+  // program.segments_source: "" (unset), "given" or "found". "found" finds
+  // a whole-cam table's segments even when segments are listed, and the
+  // listed ones must then be the found ones (the JSON echo of a run with
+  // found segments reads back as the same run).
+  std::string program_segments_source;
   CaseFiles files;
 };
+
+// A whole-cam table whose segments are found in it (none listed, or
+// program.segments_source = found), not given.
+inline bool finds_program_segments(const Case& c) {
+  return c.model.program.motion == "table" && (!c.program_segments_given || c.program_segments_source == "found");
+}
 
 // SM in effect for the case's lift-error mode.
 double effective_smoothing(const LiftErrorCase& e);

@@ -32,6 +32,8 @@ struct KeyDef {
   // The range binds what a case file or --set gives; a Case field of this
   // key's C++ type holds only valid values (check_case skips it).
   bool any_stored_value_valid = false;
+  // A text key whose empty value means unset (not one of its choices).
+  bool empty_means_unset = false;
 };
 
 using Ref = std::function<double&(Case&)>;
@@ -114,6 +116,16 @@ const std::vector<KeyDef>& registry() {
         c.model.program.table.reset();
       };
       d.get = [](const Case& c) -> CaseValue { return c.files.program_table; };
+      k.push_back(d);
+    }
+    {
+      KeyDef d{"program.segments_source", Type::text,
+               "where program.segment comes from: given in the case (or the default program), or found in a whole-cam "
+               "lift table; the JSON echo writes it; on input it must agree with the case",
+               {}, {"given", "found"}, "", {}, {}};
+      d.empty_means_unset = true;
+      d.set = [](Case& c, const CaseValue& v) { c.program_segments_source = std::get<std::string>(v); };
+      d.get = [](const Case& c) -> CaseValue { return c.program_segments_source; };
       k.push_back(d);
     }
     k.push_back(optional_number("program.table_smoothing", "(dimensionless chi-square bound of the table fit)",
@@ -490,6 +502,7 @@ void check_case(const Case& c) {
     if (d.any_stored_value_valid) continue;
     const CaseValue value = d.get(c);
     if (std::holds_alternative<std::string>(value) && d.type != Type::text) continue;  // an unset optional number
+    if (d.empty_means_unset && std::get<std::string>(value).empty()) continue;
     checked(d.key, d.type, d.unit, d.range, d.choices, value);
   }
   const auto& segments = c.model.program.segments;
@@ -513,6 +526,16 @@ void validate_case(const Case& c) {
   const ProgramSpec& p = c.model.program;
   if (p.segments.empty() && (c.program_segments_given || p.motion != "table")) {
     throw_input_error("program.segment", "at least one segment covering 0-360 deg", "none");
+  }
+  if (c.program_segments_source == "found" && (p.motion != "table" || (c.files.program_table.empty() && !p.table))) {
+    throw_input_error("program.segments_source",
+                      "'found' only for a whole-cam lift table (program.motion = table with program.table_file)",
+                      "'found' with program.motion = '" + p.motion + "'");
+  }
+  if (c.program_segments_source == "given" && p.motion == "table" && !c.program_segments_given) {
+    throw_input_error("program.segments_source",
+                      "segments listed in program.segment for 'given' (a whole-cam table without them finds its own)",
+                      "'given' with no program.segment");
   }
   const double rtol_min = solver_rtol_min(c.solver.method);
   if (c.solver.rtol < rtol_min) {

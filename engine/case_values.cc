@@ -22,6 +22,7 @@ std::string describe(Type type, const std::string& unit, const Range& r,
       if (choices.empty()) return "a text (" + unit + ")";
       std::string s = "one of";
       for (const std::string& c : choices) s += " " + c;
+      if (!unit.empty()) s += " (" + unit + ")";  // what the choices mean
       return s;
     }
     case Type::number_list: return "an array of finite numbers" + (unit.empty() ? "" : " " + unit);

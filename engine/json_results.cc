@@ -59,7 +59,7 @@ nlohmann::json flights_to_json(const SimulationResult& r) {
 
 }  // namespace
 
-nlohmann::json case_to_json(const Case& c) {
+nlohmann::json case_to_json(const Case& c, const CamProgram* used) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [key, value] : resolved_case_values(c)) {
     // An unused text or list (no inspection file, no user coefficients) is
@@ -76,7 +76,13 @@ nlohmann::json case_to_json(const Case& c) {
     }())] = jv;
   }
   nlohmann::json segments = nlohmann::json::array();
-  for (std::size_t i = 0; i < c.model.program.segments.size(); ++i) {
+  const bool found = finds_program_segments(c);
+  if (found && used) {
+    for (const SegmentSpec& s : used->segment_specs()) {
+      segments.push_back({{"kind", segment_kind_name(s.kind)}, {"end_deg", s.end_deg}});
+    }
+  }
+  for (std::size_t i = 0; !found && i < c.model.program.segments.size(); ++i) {
     const SegmentSpec& s = c.model.program.segments[i];
     nlohmann::json seg{{"kind", segment_kind_name(s.kind)}, {"end_deg", s.end_deg}};
     if (!s.motion.empty()) seg["motion"] = s.motion;
@@ -89,7 +95,8 @@ nlohmann::json case_to_json(const Case& c) {
     if (s.work_load_N) seg["work_load_N"] = *s.work_load_N;
     segments.push_back(seg);
   }
-  j["program"]["segment"] = segments;
+  if (!segments.empty()) j["program"]["segment"] = segments;
+  if (used) j["program"]["segments_source"] = found ? "found" : "given";
   return j;
 }
 
@@ -148,7 +155,7 @@ void add_program_reports(nlohmann::json& j, const std::vector<TableFitSummary>& 
 
 nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing) {
   nlohmann::json j;
-  j["case"] = case_to_json(r.resolved);
+  j["case"] = case_to_json(r.resolved, r.program.get());
   j["criteria"] = criteria_to_json(r.criteria);
   j["derived"] = {
       {"cam_mass_kg", r.derived.cam.mass_kg},
@@ -206,7 +213,7 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
 
 nlohmann::json theory_to_json(const TheoryResult& r) {
   nlohmann::json j;
-  j["case"] = case_to_json(r.resolved);
+  j["case"] = case_to_json(r.resolved, r.program.get());
   j["velocity_max_m_per_s"] = r.maxima.velocity_m_per_s;
   j["acceleration_max_m_per_s2"] = r.maxima.acceleration_m_per_s2;
   j["pressure_angle_max_deg"] = r.maxima.pressure_angle_deg;

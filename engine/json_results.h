@@ -11,7 +11,12 @@
 
 namespace coscad {
 
-nlohmann::json case_to_json(const Case& c);
+// The case as a case file (JSON) that runs as it is. With `used` (the
+// program a run built from it), program.segment lists the segments the run
+// used and program.segments_source says whether they were given or found
+// in a whole-cam table; without it, found segments are not listed and
+// program.segments_source is written only when the case sets it.
+nlohmann::json case_to_json(const Case& c, const CamProgram* used = nullptr);
 nlohmann::json criteria_to_json(const Criteria& c);
 // include_timing = false leaves out solver.wall_time_s, the one value that
 // is not a function of the inputs (for byte-for-byte comparisons).

@@ -230,6 +230,7 @@ TheoryResult theory(const Setup& s) {
                              undercut_message(make_cam_geometry(s.resolved.model.cam), geometry.report));
   }
   return {s.resolved,
+          s.program,
           system.derived(),
           theoretical_maxima(system),
           natural_frequencies(system),

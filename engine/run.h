@@ -67,6 +67,7 @@ std::string rk4_stability_warning(const Setup& s);
 
 struct TheoryResult {
   Case resolved;
+  std::shared_ptr<const CamProgram> program;  // the ideal program (segments given or found)
   DerivedProperties derived;
   TheoreticalMaxima maxima;
   NaturalFrequencies frequencies;

@@ -17,7 +17,7 @@ namespace {
 // segments finds its own, and every table the case names is read here, once.
 ProgramSpec program_spec(const Case& c) {
   ProgramSpec spec = c.model.program;
-  if (spec.motion == "table" && !c.program_segments_given) spec.segments.clear();
+  if (finds_program_segments(c)) spec.segments.clear();
   const CaseFiles& files = c.files;
   if (!files.program_table.empty() && !spec.table) {
     spec.table = std::make_shared<const LiftTable>(read_lift_table_file(files.program_table, "program.table_file"));
@@ -147,12 +147,39 @@ const LiftProfile& Setup::machined_lift() const {
   return excitation.lift ? *excitation.lift : static_cast<const LiftProfile&>(*program);
 }
 
+// With program.segments_source = found and segments listed (a JSON echo
+// read back), the listed segments must be the ones found: kind and end only.
+void check_listed_against_found(const Case& c, const CamProgram& program) {
+  if (!(c.program_segments_given && c.program_segments_source == "found")) return;
+  const std::vector<SegmentSpec>& listed = c.model.program.segments;
+  const std::vector<SegmentSpec>& found = program.segment_specs();
+  auto text = [](const std::vector<SegmentSpec>& v) {
+    std::string t;
+    for (const SegmentSpec& s : v) t += (t.empty() ? "" : ", ") + std::string(segment_kind_name(s.kind)) + " to " + format_number(s.end_deg);
+    return t;
+  };
+  bool same = listed.size() == found.size();
+  for (std::size_t i = 0; same && i < listed.size(); ++i) {
+    const SegmentSpec& s = listed[i];
+    same = s.kind == found[i].kind && s.end_deg == found[i].end_deg && (s.motion.empty() || s.motion == "table") &&
+           s.lift_m == 0.0 && s.polynomial_coefficients.empty() && !s.table && !s.table_smoothing && !s.work_load_N &&
+           (i >= c.files.segment_tables.size() || c.files.segment_tables[i].empty());
+  }
+  if (!same) {
+    throw_input_error("program.segment",
+                      "the segments found in the table for program.segments_source = found, kind and end_deg only (" +
+                          text(found) + " deg), or program.segments_source = given",
+                      text(listed) + " deg");
+  }
+}
+
 Setup resolve(const Case& c) {
   check_case(c);
   Setup s;
   s.resolved = c;
   const ProgramSpec spec = program_spec(c);
   s.program = std::make_shared<const CamProgram>(spec);
+  check_listed_against_found(c, *s.program);
   if (spec.table) s.table_row_spacing_deg = finest_spacing_deg(spec.table->angle_deg, 1.0);
   for (const SegmentSpec& seg : spec.segments) {
     if (seg.table) s.table_row_spacing_deg = std::min(s.table_row_spacing_deg, finest_spacing_deg(seg.table->angle_deg, 1.0));

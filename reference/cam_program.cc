@@ -37,6 +37,93 @@ constexpr double kMinFoundDwellDeg = 15.0;
 double table_level_tolerance(const TableFitSummary& f) { return std::max(kDwellRoundings * f.rounding_m, 1e-9); }
 }  // namespace
 
+namespace {
+// A table's own motion at one of its ends, estimated from its rows: a cubic
+// fitted by least squares to the rows within `window_deg` on the inner
+// side of `at_deg` (inward = +1: after it, -1: before), with the standard
+// deviations of its slope and curvature at `at_deg` from the rows' error dy.
+struct RowMotion {
+  bool ok = false;
+  double ds = 0.0, d2s = 0.0;        // m/rad, m/rad^2
+  double ds_sd = 0.0, d2s_sd = 0.0;  // their standard deviations
+};
+
+RowMotion row_motion(const LiftTable& t, double at_deg, double window_deg, int inward, double dy) {
+  std::vector<double> x, y;
+  const double w = window_deg * kDegToRad;
+  for (std::size_t k = 0; k < t.angle_deg.size(); ++k) {
+    const double d = (t.angle_deg[k] - at_deg) * inward;
+    if (d >= -1e-9 && d <= window_deg + 1e-9) {
+      x.push_back(d * kDegToRad / w);  // in [0, 1]: a well-conditioned basis
+      y.push_back(t.lift_m[k]);
+    }
+  }
+  RowMotion out;
+  if (x.size() < 8) return out;
+  // Normal equations of s = c0 + c1 x + c2 x^2 + c3 x^3, and the inverse of
+  // their matrix (Gauss-Jordan, 4 x 4) for the coefficients' variances.
+  double a[4][8] = {};
+  double b[4] = {};
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const double p[4] = {1.0, x[k], x[k] * x[k], x[k] * x[k] * x[k]};
+    for (int r = 0; r < 4; ++r) {
+      b[r] += p[r] * y[k];
+      for (int c = 0; c < 4; ++c) a[r][c] += p[r] * p[c];
+    }
+  }
+  for (int r = 0; r < 4; ++r) a[r][4 + r] = 1.0;
+  for (int col = 0; col < 4; ++col) {
+    int pivot = col;
+    for (int r = col + 1; r < 4; ++r) if (std::abs(a[r][col]) > std::abs(a[pivot][col])) pivot = r;
+    if (a[pivot][col] == 0.0) return out;
+    for (int c = 0; c < 8; ++c) std::swap(a[col][c], a[pivot][c]);
+    std::swap(b[col], b[pivot]);
+    const double inv = 1.0 / a[col][col];
+    for (int c = 0; c < 8; ++c) a[col][c] *= inv;
+    b[col] *= inv;
+    for (int r = 0; r < 4; ++r) {
+      if (r == col || a[r][col] == 0.0) continue;
+      const double f = a[r][col];
+      for (int c = 0; c < 8; ++c) a[r][c] -= f * a[col][c];
+      b[r] -= f * b[col];
+    }
+  }
+  // d/dtheta = inward / w d/dx at x = 0.
+  out.ok = true;
+  out.ds = inward * b[1] / w;
+  out.d2s = 2.0 * b[2] / (w * w);
+  out.ds_sd = dy * std::sqrt(a[1][5]) / w;
+  out.d2s_sd = 2.0 * dy * std::sqrt(a[2][6]) / (w * w);
+  return out;
+}
+
+// Thresholds of a table's motion where its fit holds it at rest, in the
+// segment's own units (travel / beta^k): 1e-2 of the velocity unit (the
+// table-end threshold of check_continuity), and the acceleration unit
+// itself. The acceleration estimate is the looser: next to a short ramp the
+// periodic fit's smoothing leaves a fraction of the ramp's acceleration at a
+// true rest (the valve cam's 60 deg: 0.35 of the main rise's unit), while
+// a cut into the ramp (63 deg) reads 1.4 units and 2.3 % in velocity.
+constexpr double kRestVelocity = 1e-2, kRestAcceleration = 1.0;
+// A motion estimated from rows counts only beyond this many of its
+// standard deviations (rounding noise never warns), and its velocity beyond
+// 1.5e-2 of the unit: over a window of 10 % of the segment the cubic's own
+// bias on a 4-5-6-7 law from rest is 0.8e-2 of the unit (1 um rows every
+// 0.5 deg over 90 deg; a table cut 5 deg into that law reads 1.8e-2).
+constexpr double kRowSigmas = 5.0, kRowVelocity = 1.5e-2, kRowWindow = 0.10;
+
+std::string rest_end_warning(const std::string& table, const std::string& where, double ds, double d2s,
+                             const char* estimate) {
+  char buffer[3][32];
+  std::snprintf(buffer[0], sizeof buffer[0], "%.4g", ds);
+  std::snprintf(buffer[1], sizeof buffer[1], "%.4g", d2s);
+  return "the lift table " + table + " moves " + where + " (velocity " + buffer[0] + " m/rad, acceleration " +
+         buffer[1] + " m/rad^2 " + estimate +
+         ") where its fit is held at rest: the fit bends the lift to rest there, an acceleration spike; "
+         "start and end a table segment where the cam is at rest";
+}
+}  // namespace
+
 // Whole-cam table without segments: dwell where the fitted lift is
 // constant within the tolerance, rise where it increases, return where it
 // decreases (split at its turning points).
@@ -157,6 +244,23 @@ bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
     }
     stretches.push_back(curve);
     for (std::size_t k = i; k <= j; ++k) stretch_of_[k] = curve;
+    // The table's own motion where this rest-to-rest fit starts and ends,
+    // read off the periodic fit of the whole table (tables_.front()).
+    const TableCurve& whole = *tables_.front();
+    for (const auto& [k, at_deg] : {std::pair{i, start}, std::pair{j, segs[j].end_deg}}) {
+      const double seg_start = k == 0 ? 0.0 : segs[k - 1].end_deg;
+      const double beta = (segs[k].end_deg - seg_start) * kDegToRad;
+      const double travel = std::abs(whole.at(segs[k].end_deg * kDegToRad).s - whole.at(seg_start * kDegToRad).s);
+      const LiftValues v = whole.at(at_deg * kDegToRad);
+      if (std::abs(v.ds) > kRestVelocity * travel / beta || std::abs(v.d2s) > kRestAcceleration * travel / (beta * beta)) {
+        char angle[32];
+        std::snprintf(angle, sizeof angle, "%.6g", at_deg);
+        warnings_.push_back(rest_end_warning(t.source, std::string("at ") + angle + " deg, the " +
+                                                           (k == i ? "start" : "end") + " of program.segment[" +
+                                                           std::to_string(k + 1) + "]",
+                                             v.ds, v.d2s, "in the table's periodic fit"));
+      }
+    }
     start = segs[j].end_deg;
     i = j + 1;
   }
@@ -234,6 +338,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
       }
       tables_.push_back(seg.table);
       level_tolerance_ = std::max(level_tolerance_, table_level_tolerance(seg.table->summary()));
+      check_table_rest_ends(*s.table, i, start_deg, s.end_deg, seg.table->summary().dy_m);
       level = seg.table->at(seg.end_rad).s;
       const double travel = level - seg.start_level_m;
       seg.travel_m = std::abs(travel);
@@ -338,6 +443,36 @@ void CamProgram::check_continuity() {
       warnings_.push_back(std::string("the lift acceleration jumps by ") + buffer[2] + " m/rad^2 " + where +
                           ": an acceleration step is a force step");
     }
+  }
+}
+
+// A segment table's rows against the rest its fit imposes at both ends:
+// the motion of the rows within 10 % of the segment (at least 8 rows) of
+// each end, warned when beyond the rest thresholds and beyond kRowSigmas
+// of its own rounding noise.
+void CamProgram::check_table_rest_ends(const LiftTable& t, std::size_t index, double start_deg, double end_deg,
+                                       double dy) {
+  double spacing = 360.0;
+  for (std::size_t k = 1; k < t.angle_deg.size(); ++k) spacing = std::min(spacing, t.angle_deg[k] - t.angle_deg[k - 1]);
+  const double window = std::max(kRowWindow * (end_deg - start_deg), 7.0 * spacing);
+  const double beta = (end_deg - start_deg) * kDegToRad;
+  double lo = t.lift_m.front(), hi = lo;
+  for (double y : t.lift_m) lo = std::min(lo, y), hi = std::max(hi, y);
+  const double travel = hi - lo;
+  for (int side : {+1, -1}) {
+    const double at = side > 0 ? start_deg : end_deg;
+    const RowMotion m = row_motion(t, at, window, side, dy);
+    if (!m.ok) continue;
+    const bool moves =
+        (std::abs(m.ds) > std::max(kRowVelocity * travel / beta, kRowSigmas * m.ds_sd)) ||
+        (std::abs(m.d2s) > std::max(kRestAcceleration * travel / (beta * beta), kRowSigmas * m.d2s_sd));
+    if (!moves) continue;
+    char angle[32];
+    std::snprintf(angle, sizeof angle, "%.6g", at);
+    warnings_.push_back(rest_end_warning(t.source, std::string("at ") + angle + " deg, the " +
+                                                       (side > 0 ? "start" : "end") + " of program.segment[" +
+                                                       std::to_string(index + 1) + "]",
+                                         m.ds, m.d2s, "from its rows"));
   }
 }
 

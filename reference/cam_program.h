@@ -122,6 +122,7 @@ class CamProgram final : public LiftProfile {
   std::vector<std::shared_ptr<const TableCurve>> stretch_of_;  // per given segment; null for a dwell
   std::vector<double> dwell_level_;                          // per given segment
   void check_continuity();
+  void check_table_rest_ends(const LiftTable& t, std::size_t index, double start_deg, double end_deg, double dy);
 
   std::vector<SegmentSpec> segments_spec_;  // given, or found in a whole-cam table
   std::vector<Segment> segments_;

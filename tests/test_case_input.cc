@@ -2,6 +2,8 @@
 // (the input, the expected range and unit, the value received).
 #include <catch2/catch.hpp>
 
+#include "tests/input_error_message.h"
+
 #include <string>
 #include <vector>
 
@@ -101,14 +103,7 @@ const std::vector<BadFile> kBadFiles = {
      "non-numeric element"},
 };
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string message_of(const std::function<void()>& f) { return test::message_of(f, "(no error)"); }
 
 }  // namespace
 

@@ -3,6 +3,8 @@
 // the source prefix), and each lift table is fitted once per run.
 #include <catch2/catch.hpp>
 
+#include "tests/input_error_message.h"
+
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,14 +22,7 @@ using namespace coscad;
 
 namespace {
 
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no InputError)";
-}
+using test::message_of;
 
 // The CLI's message for a --set assignment, without its "--set: " source.
 std::string cli_message(const std::string& assignment) {
