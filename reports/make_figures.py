@@ -11,23 +11,51 @@ script reads DIR/traces/index.json, a JSON list of figure descriptions:
     {"name": "NAME", "title": "...", "kind": KIND, "csv": "traces/NAME.csv"}
 
 with KIND one of "acceleration", "contact_force", "torque_speed",
-"lift_error" (cam-angle plots of one cycle from a `coscad simulate --csv`
-trace; "csv" is relative to DIR), or
+"lift_error", "svaj", "spring_margin", "contact_stress" (cam-angle plots of
+one cycle from a `coscad simulate --csv` trace; "csv" is relative to DIR), or
 
     {"name": "NAME", "title": "...", "kind": "sweep", "x_label": "...",
      "x": [numbers], "series": [{"label": "...", "y": [numbers],
                                  "axis": "left" | "right"}, ...]}
 
+The cam-angle kinds read these columns (besides cam_angle_deg and segment):
+
+    acceleration    theoretical_accel_m_per_s2, follower_accel_m_per_s2
+    contact_force   contact_force_N, pressure_angle_deg (the force axis
+                    always includes 0, with a line at 0)
+    torque_speed    cam_torque_N_m, cam_speed_rad_per_s
+    lift_error      lift_error_m
+    svaj            theoretical_lift_m, theoretical_velocity_m_per_s,
+                    theoretical_accel_m_per_s2, theoretical_jerk_m_per_s3:
+                    four panels, lift (mm), velocity, acceleration and jerk
+                    (time derivatives at the nominal speed); 900 x 900 px
+    spring_margin   spring_force_N, spring_required_force_N, spring_margin
+                    (may be empty where the required force is <= 0): the two
+                    forces, and the margin (spring over required force) with
+                    its minimum and a line at 1; 900 x 700 px
+    contact_stress  contact_stress_Pa, drawn in MPa with its maximum
+
 Optional keys: "cycle" (integer; adds "CYCLE - N" at the top right, as in the
 thesis's Figs. 6.1-6.32), "size" ("small" draws 600 x 330 px, for the joint
-suite's best-realisation figures shown side by side), for "sweep" "y_label" /
+suite's best-realisation figures shown side by side; "tall" 900 x 900 px and
+"double" 900 x 700 px, the defaults of svaj and spring_margin), for "sweep" "y_label" /
 "y_label_right" (axis labels; by default the labels of the series on that
 axis), for the cam-angle kinds "flights" (a list of [lift-off, re-contact] cam
 angles in degrees, the follower's flights of `coscad simulate`'s JSON, drawn as
 hatched bands; a flight across the wrap, re-contact below lift-off, is drawn in
-two parts), and "svg" (true: also write DIR/figures/NAME.svg).
+two parts), "segments" (a list of {"start_deg", "end_deg", "kind", "label"}:
+the program's segments to shade, kind dwell/rise/return choosing the colour and
+label the text; without it the runs of the trace's segment column are shaded),
+"breaks" (a list of cam angles in degrees, the acceleration breaks found in
+lift tables, drawn as dotted vertical lines), and "svg" (true: also write
+DIR/figures/NAME.svg).
 
-It writes DIR/figures/NAME.png (900 x 500 px, 100 dpi) for each entry.  All
+It writes DIR/figures/NAME.png (900 x 500 px, 100 dpi, unless "size" or the
+kind says otherwise) for each entry, and DIR/traces/drawn.json: for each
+figure its name, kind, title, size in px, shaded segments, breaks, number of
+flights and, per panel, the y label, the y-axis limits and the least and
+greatest value of each curve as drawn (in the axis unit), so that a test can
+check what a figure shows without reading pixels.  All
 inputs are read and checked before any figure is drawn; on a missing or
 malformed input it prints one line "make_figures: error: FILE: problem" and
 exits 1 (2 for a usage error).  Each PNG is written to a temporary file in
@@ -50,6 +78,7 @@ import re
 import struct
 import sys
 import tempfile
+import textwrap
 
 PROG = "make_figures"
 
@@ -80,18 +109,20 @@ matplotlib.rcParams.update({
 import numpy as np  # noqa: E402  (python3-matplotlib depends on python3-numpy)
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 from matplotlib.ticker import MultipleLocator, ScalarFormatter  # noqa: E402
 import matplotlib.transforms as mtransforms  # noqa: E402
 
 FIG_SIZE_IN = (9.0, 5.0)
 SMALL_FIG_SIZE_IN = (6.0, 3.3)
-SIZES = {"normal": FIG_SIZE_IN, "small": SMALL_FIG_SIZE_IN}
+SIZES = {"normal": FIG_SIZE_IN, "small": SMALL_FIG_SIZE_IN, "tall": (9.0, 9.0), "double": (9.0, 7.0)}
 DPI = 100
 PNG_METADATA = {"Software": None}  # no version string, no timestamp
 SVG_METADATA = {"Date": None, "Creator": None}
 
-CAM_KINDS = ("acceleration", "contact_force", "torque_speed", "lift_error")
+CAM_KINDS = ("acceleration", "contact_force", "torque_speed", "lift_error", "svaj", "spring_margin",
+             "contact_stress")
 KINDS = CAM_KINDS + ("sweep",)
 
 # Columns each cam-angle kind reads (besides cam_angle_deg and segment).
@@ -100,7 +131,19 @@ KIND_COLUMNS = {
     "contact_force": ("contact_force_N", "pressure_angle_deg"),
     "torque_speed": ("cam_torque_N_m", "cam_speed_rad_per_s"),
     "lift_error": ("lift_error_m",),
+    "svaj": ("theoretical_lift_m", "theoretical_velocity_m_per_s", "theoretical_accel_m_per_s2",
+             "theoretical_jerk_m_per_s3"),
+    "spring_margin": ("spring_force_N", "spring_required_force_N", "spring_margin"),
+    "contact_stress": ("contact_stress_Pa",),
 }
+# Columns that may be empty (read as NaN, a gap in the curve): the margin
+# where the required force is <= 0 (no force is needed there).
+MAY_BE_EMPTY = ("spring_margin",)
+# The size of a kind when the entry names none: four and two stacked panels.
+KIND_SIZES = {"svaj": "tall", "spring_margin": "double"}
+# A title longer than this many characters is wrapped (a 900 px figure at
+# 12 pt holds about 90 beside "CYCLE - N").
+TITLE_WRAP = 90
 
 SEGMENT_COLOURS = {"dwell": "#9e9e9e", "rise": "#4c9be8", "return": "#f0a04b"}
 OTHER_SEGMENT_COLOUR = "#b39ddb"
@@ -109,6 +152,8 @@ SEGMENT_ALPHA = 0.10
 PRIMARY = "#1f4e99"
 FLIGHT_COLOUR = "#c51b7d"
 SECONDARY = "#b2182b"
+BREAK_COLOUR = "#1b7837"
+ZERO_COLOUR = "#404040"
 
 NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 
@@ -175,6 +220,26 @@ def _check_entry(index_path, i, entry, seen):
                                      f"cam angles in 0..360 deg")
     if "svg" in entry and not isinstance(entry["svg"], bool):
         raise InputError(index_path, f"{where}: \"svg\" must be true or false")
+    breaks = entry.get("breaks", [])
+    if not isinstance(breaks, list) or not all(_is_number(b) and 0 <= b <= 360 for b in breaks):
+        raise InputError(index_path, f"{where}: \"breaks\" must be a list of cam angles in 0..360 deg, "
+                                     f"not {json.dumps(breaks)}")
+    if "segments" in entry:
+        segments = entry["segments"]
+        if not isinstance(segments, list) or not segments:
+            raise InputError(index_path, f"{where}: \"segments\" must be a non-empty list of "
+                                         f"{{\"start_deg\", \"end_deg\", \"kind\", \"label\"}}")
+        for k, g in enumerate(segments):
+            gw = f"{where}: segments[{k}]"
+            if not isinstance(g, dict):
+                raise InputError(index_path, f"{gw}: expected an object")
+            lo, hi = g.get("start_deg"), g.get("end_deg")
+            if not (_is_number(lo) and _is_number(hi) and 0 <= lo < hi <= 360):
+                raise InputError(index_path, f"{gw}: expected start_deg < end_deg in 0..360 deg, "
+                                             f"got {json.dumps(lo)}, {json.dumps(hi)}")
+            for key in ("kind", "label"):
+                if not isinstance(g.get(key), str):
+                    raise InputError(index_path, f"{gw}: missing or non-string \"{key}\"")
     return where
 
 
@@ -259,6 +324,9 @@ def _read_cam_csv(path, kind):
                     raise InputError(path, f"line {line}: {len(row)} fields, header has {len(header)}")
                 for c in numeric:
                     text = row[col[c]].strip()
+                    if not text and c in MAY_BE_EMPTY:
+                        values[c].append(math.nan)
+                        continue
                     try:
                         v = float(text)
                     except ValueError:
@@ -296,8 +364,11 @@ def load_all(root):
     for i, entry in enumerate(index):
         where = _check_entry(index_path, i, entry, seen)
         job = {"name": entry["name"], "title": entry["title"], "kind": entry["kind"],
-               "cycle": entry.get("cycle"), "size": entry.get("size", "normal"),
-               "flights": entry.get("flights", []), "svg": entry.get("svg", False)}
+               "cycle": entry.get("cycle"), "size": entry.get("size", KIND_SIZES.get(entry["kind"], "normal")),
+               "flights": entry.get("flights", []), "svg": entry.get("svg", False),
+               "breaks": entry.get("breaks", []),
+               "segments": [(g["start_deg"], g["end_deg"], g["kind"], g["label"]) for g in entry["segments"]]
+               if "segments" in entry else None}
         if entry["kind"] == "sweep":
             job.update(_check_sweep(index_path, where, entry))
             job["x_label"] = entry["x_label"]
@@ -314,11 +385,13 @@ def load_all(root):
 # Drawing
 
 
-def _new_figure(size="normal"):
+def _new_figure(size="normal", rows=1):
     fig = Figure(figsize=SIZES[size], dpi=DPI, layout="constrained")
     FigureCanvasAgg(fig)
-    ax = fig.add_subplot(1, 1, 1)
-    return fig, ax
+    if rows == 1:
+        return fig, fig.add_subplot(1, 1, 1)
+    axes = fig.subplots(rows, 1, sharex=True)
+    return fig, list(axes)
 
 
 def _plain_numbers(ax):
@@ -329,13 +402,16 @@ def _plain_numbers(ax):
 
 def _title(ax, job):
     small = job.get("size") == "small"
-    ax.set_title(job["title"], loc="left", fontsize=8 if small else 12)
+    title = job["title"]
+    if not small and len(title) > TITLE_WRAP:
+        title = "\n".join(textwrap.wrap(title, TITLE_WRAP))
+    ax.set_title(title, loc="left", fontsize=8 if small else 12)
     if job.get("cycle") is not None and not small:  # a small figure's title says it all
         ax.set_title(f"CYCLE - {job['cycle']}", loc="right", fontsize=10)
 
 
 def _segment_runs(angle, segments):
-    """[(start_deg, end_deg, label)] of contiguous segments, bounds at midpoints."""
+    """[(start_deg, end_deg, kind, label)] of contiguous segments, bounds at midpoints."""
     runs = []
     start_i = 0
     n = len(segments)
@@ -343,42 +419,70 @@ def _segment_runs(angle, segments):
         if i == n or segments[i] != segments[start_i]:
             lo = 0.0 if start_i == 0 else 0.5 * (angle[start_i - 1] + angle[start_i])
             hi = 360.0 if i == n else 0.5 * (angle[i - 1] + angle[i])
-            runs.append((lo, hi, segments[start_i]))
+            runs.append((lo, hi, segments[start_i], segments[start_i]))
             start_i = i
     return runs
 
 
-def _cam_axes(ax, data, small=False):
+def _job_segments(job):
+    """The segments to shade: the entry's, else the runs of the trace's segment column."""
+    if job.get("segments"):
+        return job["segments"]
+    d = job["data"]
+    return _segment_runs(d["cam_angle_deg"], d["segment"])
+
+
+def _cam_axes(ax, job, small=False, labels=True, xlabel=True):
     """Cam-angle x axis, light grid and shaded segments; return legend patches."""
     ax.set_xlim(0.0, 360.0)
     ax.xaxis.set_major_locator(MultipleLocator(60 if small else 30))
     ax.xaxis.set_minor_locator(MultipleLocator(10))
-    ax.set_xlabel("cam angle (deg)")
+    if xlabel:
+        ax.set_xlabel("cam angle (deg)")
     ax.grid(True, which="major", color="#d0d0d0", linewidth=0.6)
     ax.set_axisbelow(True)
     trans = mtransforms.blended_transform_factory(ax.transData, ax.transAxes)
     seen = []
-    for lo, hi, label in _segment_runs(data["cam_angle_deg"], data["segment"]):
-        colour = SEGMENT_COLOURS.get(label, OTHER_SEGMENT_COLOUR)
+    for lo, hi, kind, label in _job_segments(job):
+        colour = SEGMENT_COLOURS.get(kind, OTHER_SEGMENT_COLOUR)
         ax.axvspan(lo, hi, facecolor=colour, alpha=SEGMENT_ALPHA, linewidth=0, zorder=0)
-        if hi - lo >= 20.0:
+        if labels and hi - lo >= 20.0:
             ax.text(0.5 * (lo + hi), 0.985, label, transform=trans, ha="center", va="top",
-                    fontsize=8, color="#707070", style="italic", zorder=1)
-        if label not in seen:
-            seen.append(label)
+                    fontsize=8 if len(label) * 5.5 < (hi - lo) * 2.2 else 6.5, color="#707070",
+                    style="italic", zorder=1)
+        if kind not in seen:
+            seen.append(kind)
     return [Patch(facecolor=SEGMENT_COLOURS.get(s, OTHER_SEGMENT_COLOUR), alpha=0.35,
                   edgecolor="none", label=s) for s in seen]
 
 
-def _flight_bands(ax, flights):
+def _flight_bands(ax, flights, legend=True):
     """Hatched bands over the follower's flights; return a legend patch if any."""
     for lift_off, recontact in flights:
         parts = [(lift_off, recontact)] if recontact >= lift_off else [(lift_off, 360.0), (0.0, recontact)]
         for lo, hi in parts:
             ax.axvspan(lo, hi, facecolor="none", edgecolor=FLIGHT_COLOUR, hatch="///", linewidth=0, zorder=0.5)
-    if not flights:
+    if not flights or not legend:
         return []
     return [Patch(facecolor="none", edgecolor=FLIGHT_COLOUR, hatch="///", label="flight (contact lost)")]
+
+
+def _break_lines(ax, breaks, legend=True):
+    """Dotted vertical lines at the acceleration breaks; return a legend handle if any."""
+    for b in breaks:
+        ax.axvline(b, color=BREAK_COLOUR, linestyle=":", linewidth=1.2, zorder=1.5)
+    if not breaks or not legend:
+        return []
+    return [Line2D([], [], color=BREAK_COLOUR, linestyle=":", linewidth=1.2,
+                   label="acceleration break (lift table)")]
+
+
+def _include_zero(ax):
+    """Y axis from below 0 (or the least value) to above the greatest, with a line at 0."""
+    lo, hi = ax.get_ylim()
+    ax.axhline(0.0, color=ZERO_COLOUR, linewidth=0.8, zorder=1.8)
+    pad = 0.04 * (max(hi, 0.0) - min(lo, 0.0))
+    ax.set_ylim(min(lo, -pad), max(hi, pad))
 
 
 def _legend(ax, handles, small=False):
@@ -386,6 +490,15 @@ def _legend(ax, handles, small=False):
     leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.14 if small else -0.11),
                     ncol=min(len(handles), 6), fontsize=7 if small else 9, frameon=False,
                     handlelength=1.5 if small else 2.5, columnspacing=0.8 if small else 1.5)
+    leg.set_zorder(10)
+
+
+def _legend_below(fig, ax, handles, ncol=6):
+    """The legend of a figure of stacked panels, a fixed distance under the lowest
+    panel (below its tick labels and cam-angle label, whatever the panel's height)."""
+    below = mtransforms.offset_copy(ax.transAxes, fig=fig, x=0.0, y=-34.0, units="points")
+    leg = ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0), bbox_transform=below,
+                    ncol=min(len(handles), ncol), fontsize=9, frameon=False, handlelength=2.5, columnspacing=1.5)
     leg.set_zorder(10)
 
 
@@ -404,20 +517,58 @@ def _twin(ax, small=False):
     return ax2
 
 
+def _range(values):
+    """[least, greatest] of the finite values, or None."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    return [float(v.min()), float(v.max())] if v.size else None
+
+
 def draw(job):
-    fig, ax = _new_figure(job.get("size", "normal"))
-    _plain_numbers(ax)
-    _title(ax, job)
+    """The figure of one job, and its record for drawn.json."""
     kind = job["kind"]
+    rows = {"svaj": 4, "spring_margin": 2}.get(kind, 1)
+    fig, axes = _new_figure(job.get("size", "normal"), rows)
+    ax = axes[0] if rows > 1 else axes
+    panels = []  # (axis, side, [(label, values drawn)])
+
+    def panel(target, series, side="left"):
+        panels.append((target, side, series))
+
+    for a_ in (axes if rows > 1 else [axes]):
+        _plain_numbers(a_)
+    _title(ax, job)
+    record = {"name": job["name"], "kind": kind, "title": job["title"],
+              "size_px": [int(round(SIZES[job.get("size", "normal")][0] * DPI)),
+                          int(round(SIZES[job.get("size", "normal")][1] * DPI))]}
     if kind == "sweep":
-        _draw_sweep(ax, job)
-        return fig
+        _draw_sweep(ax, job, panel)
+    elif kind == "svaj":
+        _draw_svaj(fig, axes, job, panel)
+    elif kind == "spring_margin":
+        _draw_spring_margin(fig, axes, job, panel)
+    else:
+        _draw_cam(ax, job, panel)
+    if kind != "sweep":
+        record["segments"] = [[float(lo), float(hi), k] for lo, hi, k, _ in _job_segments(job)]
+        record["breaks"] = [float(b) for b in job.get("breaks", [])]
+        record["flights"] = len(job.get("flights", []))
+    record["panels"] = [{"axis": side, "y_label": target.get_ylabel(),
+                         "y_limits": [float(v) for v in target.get_ylim()],
+                         "series": [{"label": label, "range": _range(values)} for label, values in series]}
+                        for target, side, series in panels]
+    return fig, record
+
+
+def _draw_cam(ax, job, panel):
+    """The one-panel cam-angle kinds."""
+    kind = job["kind"]
     d = job["data"]
     a = d["cam_angle_deg"]
     small = job.get("size") == "small"
     if small:
         _small_text(ax)
-    bands = _cam_axes(ax, d, small) + _flight_bands(ax, job["flights"])
+    bands = _cam_axes(ax, job, small) + _flight_bands(ax, job["flights"])
 
     def legend(target, handles):
         _legend(target, handles, small)
@@ -428,15 +579,20 @@ def draw(job):
         h2, = ax.plot(a, d["theoretical_accel_m_per_s2"], "--", color=SECONDARY, linewidth=1.2,
                       label="theoretical acceleration")
         ax.set_ylabel("acceleration (m/s\u00b2)")
-        legend(ax, [h1, h2] + bands)
+        panel(ax, [(h1.get_label(), d["follower_accel_m_per_s2"]),
+                   (h2.get_label(), d["theoretical_accel_m_per_s2"])])
+        legend(ax, [h1, h2] + bands + _break_lines(ax, job["breaks"]))
     elif kind == "contact_force":
         h1, = ax.plot(a, d["contact_force_N"], "-", color=PRIMARY, linewidth=1.2,
                       label="contact force")
         ax.set_ylabel("contact force (N)", color=PRIMARY)
+        _include_zero(ax)  # a designer reads the force against 0 (contact lost)
         ax2 = _twin(ax, small)
         h2, = ax2.plot(a, d["pressure_angle_deg"], "--", color=SECONDARY, linewidth=1.2,
                        label="pressure angle")
         ax2.set_ylabel("pressure angle (deg)", color=SECONDARY)
+        panel(ax, [(h1.get_label(), d["contact_force_N"])])
+        panel(ax2, [(h2.get_label(), d["pressure_angle_deg"])], "right")
         legend(ax2, [h1, h2] + bands)
     elif kind == "torque_speed":
         rpm = d["cam_speed_rad_per_s"] * 60.0 / (2.0 * math.pi)
@@ -446,16 +602,113 @@ def draw(job):
         ax2 = _twin(ax, small)
         h2, = ax2.plot(a, rpm, "--", color=SECONDARY, linewidth=1.2, label="cam speed")
         ax2.set_ylabel("cam speed (rpm)", color=SECONDARY)
+        panel(ax, [(h1.get_label(), d["cam_torque_N_m"])])
+        panel(ax2, [(h2.get_label(), rpm)], "right")
         legend(ax2, [h1, h2] + bands)
     elif kind == "lift_error":
-        h1, = ax.plot(a, d["lift_error_m"] * 1000.0, "-", color=PRIMARY, linewidth=1.2,
-                      label="lift error")
+        mm = d["lift_error_m"] * 1000.0
+        h1, = ax.plot(a, mm, "-", color=PRIMARY, linewidth=1.2, label="lift error")
         ax.set_ylabel("lift error (mm)")
+        panel(ax, [(h1.get_label(), mm)])
         legend(ax, [h1] + bands)
-    return fig
+    elif kind == "contact_stress":
+        mpa = d["contact_stress_Pa"] * 1e-6
+        i = int(np.argmax(mpa))
+        h1, = ax.plot(a, mpa, "-", color=PRIMARY, linewidth=1.2,
+                      label=f"contact stress (max {mpa[i]:.4g} MPa at {a[i]:.1f} deg)")
+        ax.plot([a[i]], [mpa[i]], "o", color=SECONDARY, markersize=4)
+        ax.set_ylabel("contact stress (MPa)")
+        _include_zero(ax)
+        panel(ax, [("contact stress", mpa)])
+        legend(ax, [h1] + bands)
 
 
-def _draw_sweep(ax, job):
+def _stacked_axes(axes, job):
+    """Shaded segments (labelled on the top panel) and the cam-angle axis on the lowest."""
+    bands = []
+    for k, target in enumerate(axes):
+        patches = _cam_axes(target, job, labels=(k == 0), xlabel=(k == len(axes) - 1))
+        if k == 0:
+            bands = patches
+    return bands
+
+
+def _draw_svaj(fig, axes, job, panel):
+    """Lift, velocity, acceleration and jerk of the program (theoretical)."""
+    d = job["data"]
+    a = d["cam_angle_deg"]
+    bands = _stacked_axes(axes, job)
+    rows = (("theoretical_lift_m", 1000.0, "lift", "lift (mm)", "mm"),
+            ("theoretical_velocity_m_per_s", 1.0, "velocity", "velocity (m/s)", "m/s"),
+            ("theoretical_accel_m_per_s2", 1.0, "acceleration", "acceleration (m/s\u00b2)", "m/s\u00b2"),
+            ("theoretical_jerk_m_per_s3", 1.0, "jerk", "jerk (m/s\u00b3)", "m/s\u00b3"))
+    breaks = []
+    for k, (target, (column, scale, name, ylabel, unit)) in enumerate(zip(axes, rows)):
+        y = d[column] * scale
+        target.plot(a, y, "-", color=PRIMARY, linewidth=1.2)
+        target.set_ylabel(ylabel)
+        lo, hi = _range(y) or [0.0, 0.0]
+        # the extremes a designer reads, above each panel on the right
+        target.set_title(f"{name}: min {lo:.4g}, max {hi:.4g} {unit}", loc="right", fontsize=8)
+        if name != "lift":
+            _include_zero(target)
+        breaks = _break_lines(target, job["breaks"], legend=(k == 0)) or breaks
+        panel(target, [(name, y)])
+    _legend_below(fig, axes[-1], bands + breaks)
+
+
+def _draw_spring_margin(fig, axes, job, panel):
+    """The return spring's force against the force it must supply, and their ratio."""
+    d = job["data"]
+    a = d["cam_angle_deg"]
+    top, bottom = axes
+    bands = _stacked_axes(axes, job)
+    flights = _flight_bands(top, job["flights"])
+    _flight_bands(bottom, job["flights"], legend=False)
+    spring, required = d["spring_force_N"], d["spring_required_force_N"]
+    h1, = top.plot(a, spring, "-", color=PRIMARY, linewidth=1.2, label="spring force")
+    h2, = top.plot(a, required, "--", color=SECONDARY, linewidth=1.2, label="required spring force")
+    short = spring < required
+    handles = [h1, h2]
+    if short.any():
+        top.fill_between(a, spring, required, where=short, color=SECONDARY, alpha=0.25, linewidth=0)
+        handles.append(Patch(facecolor=SECONDARY, alpha=0.25, label="spring force below required"))
+    top.set_ylabel("force (N)")
+    _include_zero(top)
+    panel(top, [(h1.get_label(), spring), (h2.get_label(), required)])
+
+    m = d["spring_margin"]
+    finite = np.isfinite(m)
+    bottom.plot(a, m, "-", color=PRIMARY, linewidth=1.2)
+    h3 = bottom.axhline(1.0, color=SECONDARY, linestyle="--", linewidth=1.0,
+                        label="margin 1 (spring = required)")
+    handles.append(h3)
+    bottom.set_ylabel("spring margin (spring / required)")
+    if finite.any():
+        i = int(np.nanargmin(m))
+        least = float(m[i])
+        greatest = float(np.nanmax(m))
+        # Near where the required force falls to 0 the margin grows without
+        # bound: show 0 to twice the least margin (at least 2), not the spike.
+        limit = min(greatest, max(2.0, 2.0 * least))
+        limit = max(limit, 1.2)
+        bottom.set_ylim(min(0.0, least) - 0.04 * limit, 1.05 * limit)
+        h4, = bottom.plot([a[i]], [least], "o", color=SECONDARY, markersize=5,
+                          label=f"least margin {least:.3g} at {a[i]:.1f} deg")
+        handles.append(h4)
+        note = "margin where the required force is > 0"
+        if greatest > 1.05 * limit:
+            note += f"; above {1.05 * limit:.3g} off scale (greatest {greatest:.3g})"
+        bottom.set_title(note, loc="right", fontsize=8)
+    else:
+        bottom.set_ylim(0.0, 2.0)
+        bottom.text(180.0, 1.5, "required force <= 0 over the whole cycle: no margin", ha="center",
+                    va="center", fontsize=10, color="#707070")
+    panel(bottom, [("spring margin", m)])
+    _legend_below(fig, bottom, handles + bands + flights, ncol=4)
+
+
+def _draw_sweep(ax, job, panel):
     ax.set_xlabel(job["x_label"])
     ax.grid(True, color="#d0d0d0", linewidth=0.6)
     ax.set_axisbelow(True)
@@ -476,8 +729,11 @@ def _draw_sweep(ax, job):
         ax.set_ylabel(job["y_label"] or "; ".join(s["label"] for s in left))
     else:
         ax.set_yticks([])
+    if left:
+        panel(ax, [(s["label"], s["y"]) for s in left])
     if right:
         ax2.set_ylabel(job["y_label_right"] or "; ".join(s["label"] for s in right))
+        panel(ax2, [(s["label"], s["y"]) for s in right], "right")
         _legend(ax2, handles)
     else:
         _legend(ax, handles)
@@ -512,9 +768,11 @@ def make_figures(root):
     except OSError as e:
         raise InputError(fig_dir, f"cannot create folder: {e}")
     written = []
+    records = []
     for job in jobs:
         out = os.path.join(fig_dir, job["name"] + ".png")
-        fig = draw(job)
+        fig, record = draw(job)
+        records.append(record)
         try:
             write_png(fig, out)
         except OSError as e:
@@ -527,7 +785,31 @@ def make_figures(root):
             except OSError as e:
                 raise InputError(out_svg, f"cannot write: {e}")
             written.append(out_svg)
+    drawn = os.path.join(root, "traces", "drawn.json")
+    try:
+        _write_atomic(drawn, (json.dumps(records, indent=1) + "\n").encode("utf-8"))
+    except OSError as e:
+        raise InputError(drawn, f"cannot write: {e}")
     return written
+
+
+def _write_atomic(path, data):
+    """Write bytes to path through a temporary file in its folder."""
+    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp",
+                               dir=os.path.dirname(path))
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
 
 
 # --------------------------------------------------------------------------
@@ -535,7 +817,9 @@ def make_figures(root):
 
 CSV_HEADER = ("time_s,cam_angle_deg,segment,theoretical_accel_m_per_s2,follower_accel_m_per_s2,"
               "contact_force_N,vertical_force_N,pressure_angle_deg,cam_torque_N_m,cam_speed_rad_per_s,"
-              "contact_stiffness_N_per_m,lift_m,lift_error_m").split(",")
+              "contact_stiffness_N_per_m,lift_m,lift_error_m,theoretical_lift_m,theoretical_velocity_m_per_s,"
+              "theoretical_jerk_m_per_s3,contact_stress_Pa,spring_force_N,spring_required_force_N,"
+              "spring_margin").split(",")
 SELF_TEST_MARK = ".make_figures-self-test"
 
 
@@ -562,9 +846,17 @@ def _synthetic_rows(n=720):
         if 150.0 <= ang < 210.0:
             lift = 0.02
         lerr = 1.5e-5 * math.sin(math.radians(ang) * 5.0)
+        beta_s = math.radians(120.0) / omega  # a stroke's duration (s)
+        vel = 0.0 if ph is None else sign * 0.02 / beta_s
+        jerk = 0.0 if ph is None else sign * 600.0 * 2.0 * math.pi * math.cos(2.0 * math.pi * ph) / beta_s
+        stress = 900e6 * math.sqrt(force / 500.0)
+        spring = 300.0 + 21000.0 * lift
+        required = -0.4 * theo
+        margin = f"{spring / required:.9g}" if required > 0.0 else ""
         rows.append([f"{i / (n * 25.0):.9g}", f"{ang:.9g}", seg, f"{theo:.9g}", f"{foll:.9g}",
                      f"{force:.9g}", f"{force:.9g}", f"{press:.9g}", f"{torque:.9g}", f"{speed:.9g}",
-                     "1.18e8", f"{lift:.9g}", f"{lerr:.9g}"])
+                     "1.18e8", f"{lift:.9g}", f"{lerr:.9g}", f"{lift:.9g}", f"{vel:.9g}", f"{jerk:.9g}",
+                     f"{stress:.9g}", f"{spring:.9g}", f"{required:.9g}", margin])
     return rows
 
 
@@ -599,6 +891,35 @@ def _expect_error(root, fragment, label):
     return f"{label}: malformed input was accepted"
 
 
+def _check_drawn(root, rows):
+    """What traces/drawn.json says was drawn, against the synthetic trace."""
+    problems = []
+    with open(os.path.join(root, "traces", "drawn.json"), encoding="utf-8") as f:
+        drawn = {r["name"]: r for r in json.load(f)}
+    force = drawn["st_contact_force"]["panels"][0]
+    lo, hi = force["y_limits"]
+    if not lo < 0.0 < hi:  # the synthetic force stays above 400 N
+        problems.append(f"st_contact_force: force axis {lo:g} .. {hi:g} N leaves out 0")
+    col = {c: i for i, c in enumerate(CSV_HEADER)}
+    margins = [float(r[col["spring_margin"]]) for r in rows if r[col["spring_margin"]]]
+    got = drawn["st_spring_margin"]["panels"][1]["series"][0]["range"]
+    if got is None or got[0] != min(margins) or got[1] != max(margins):
+        problems.append(f"st_spring_margin: margin drawn over {got}, the trace's finite margins span "
+                        f"{min(margins)} .. {max(margins)}")
+    svaj = drawn["st_svaj"]
+    if svaj["breaks"] != [90.0, 270.0] or len(svaj["panels"]) != 4 or len(svaj["segments"]) != 6:
+        problems.append(f"st_svaj: breaks {svaj['breaks']}, {len(svaj['panels'])} panels, "
+                        f"{len(svaj['segments'])} segments; expected [90, 270], 4, 6")
+    lift = svaj["panels"][0]["series"][0]["range"]
+    if lift != [0.0, 20.0]:  # the synthetic lift is 0 .. 0.02 m, drawn in mm
+        problems.append(f"st_svaj: lift drawn over {lift} mm, expected [0, 20]")
+    if drawn["st_acceleration"]["segments"] != [[0.0, 30.0, "dwell"], [30.0, 150.0, "rise"],
+                                                [150.0, 210.0, "dwell"], [210.0, 330.0, "return"],
+                                                [330.0, 360.0, "dwell"]]:
+        problems.append(f"st_acceleration: segments from the trace {drawn['st_acceleration']['segments']}")
+    return problems
+
+
 def self_test(root):
     traces = os.path.join(root, "traces")
     mark = os.path.join(traces, SELF_TEST_MARK)
@@ -618,6 +939,18 @@ def self_test(root):
          "kind": "torque_speed", "csv": "traces/cycle.csv", "cycle": 3},
         {"name": "st_lift_error", "title": "Self-test: lift error", "kind": "lift_error",
          "csv": "traces/cycle.csv"},
+        {"name": "st_svaj", "title": "Self-test: lift, velocity, acceleration and jerk", "kind": "svaj",
+         "csv": "traces/cycle.csv", "breaks": [90.0, 270.0],
+         "segments": [{"start_deg": 0.0, "end_deg": 30.0, "kind": "dwell", "label": "dwell"},
+                      {"start_deg": 30.0, "end_deg": 150.0, "kind": "rise", "label": "rise (cycloidal)"},
+                      {"start_deg": 150.0, "end_deg": 210.0, "kind": "dwell", "label": "dwell"},
+                      {"start_deg": 210.0, "end_deg": 270.0, "kind": "return", "label": "return (table)"},
+                      {"start_deg": 270.0, "end_deg": 330.0, "kind": "return", "label": "return (table)"},
+                      {"start_deg": 330.0, "end_deg": 360.0, "kind": "dwell", "label": "dwell"}]},
+        {"name": "st_spring_margin", "title": "Self-test: spring force and margin", "kind": "spring_margin",
+         "csv": "traces/cycle.csv", "cycle": 3, "flights": [[100.0, 110.0]]},
+        {"name": "st_contact_stress", "title": "Self-test: contact stress " + "and a long title " * 6,
+         "kind": "contact_stress", "csv": "traces/cycle.csv", "cycle": 3},
         {"name": "st_small_torque_speed", "title": "Self-test: small cam torque and speed",
          "kind": "torque_speed", "csv": "traces/cycle.csv", "cycle": 3, "size": "small"},
         {"name": "st_sweep", "title": "Self-test: peaks against cam speed", "kind": "sweep",
@@ -644,8 +977,10 @@ def self_test(root):
         dims = _png_size(p)
         if dims is None:
             problems.append(f"{p}: not a PNG")
-        elif dims != ((600, 330) if "small" in os.path.basename(p) else (900, 500)):
-            problems.append(f"{p}: {dims[0]}x{dims[1]} px, expected 900x500 (600x330 small)")
+        elif dims != {"small": (600, 330), "svaj": (900, 900), "margin": (900, 700)}.get(
+                next((k for k in ("small", "svaj", "margin") if k in os.path.basename(p)), ""), (900, 500)):
+            problems.append(f"{p}: {dims[0]}x{dims[1]} px, expected 900x500 (600x330 small, 900x900 svaj, "
+                            f"900x700 spring margin)")
         with open(p, "rb") as f:
             digests[p] = f.read()
     if len(first) != len(index):
@@ -654,6 +989,7 @@ def self_test(root):
         with open(p, "rb") as f:
             if f.read() != digests.get(p):
                 problems.append(f"{p}: differs between two runs (not deterministic)")
+    problems += _check_drawn(root, _synthetic_rows())
     leftovers = [n for n in os.listdir(os.path.join(root, "figures")) if n.endswith(".tmp")]
     if leftovers:
         problems.append(f"temporary files left in figures/: {', '.join(leftovers)}")
@@ -679,6 +1015,13 @@ def self_test(root):
     msg = _expect_error(root, "\"size\" must be one of", "unknown size")
     if msg:
         problems.append(msg)
+    for bad, fragment in (({"breaks": [400.0]}, "\"breaks\" must be a list of cam angles"),
+                          ({"segments": [{"start_deg": 30.0, "end_deg": 20.0, "kind": "rise", "label": "rise"}]},
+                           "segments[0]: expected start_deg < end_deg")):
+        _write_json(index_path, [dict(one[0], csv="traces/cycle.csv", **bad)])
+        msg = _expect_error(root, fragment, f"bad {next(iter(bad))}")
+        if msg:
+            problems.append(msg)
     _write_json(index_path, one)
     os.unlink(bad_csv)
     msg = _expect_error(root, "bad.csv: file not found", "missing CSV")
