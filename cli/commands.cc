@@ -109,7 +109,7 @@ int run_plot(const PlotCliOptions& o) {
   if (!csv_in) throw_input_error(o.run_json + ": trace_csv", "a readable CSV beside the JSON", "'" + csv.string() + "'");
   std::stringstream csv_text;
   csv_text << csv_in.rdbuf();
-  write_run_plots(o.out_dir, csv_text.str(), run);
+  write_run_plots(o.out_dir, csv_text.str(), run, o.run_json);
   return 0;
 }
 
