@@ -443,9 +443,13 @@ def _cam_axes(ax, job, small=False, labels=True, xlabel=True):
     ax.set_axisbelow(True)
     trans = mtransforms.blended_transform_factory(ax.transData, ax.transAxes)
     seen = []
+    previous = None
     for lo, hi, kind, label in _job_segments(job):
         colour = SEGMENT_COLOURS.get(kind, OTHER_SEGMENT_COLOUR)
         ax.axvspan(lo, hi, facecolor=colour, alpha=SEGMENT_ALPHA, linewidth=0, zorder=0)
+        if kind == previous:  # two segments of one kind meet: the shading alone would hide it
+            ax.axvline(lo, color=SEGMENT_COLOURS.get(kind, OTHER_SEGMENT_COLOUR), linewidth=1.0, zorder=0.2)
+        previous = kind
         if labels and hi - lo >= 20.0:
             ax.text(0.5 * (lo + hi), 0.985, label, transform=trans, ha="center", va="top",
                     fontsize=8 if len(label) * 5.5 < (hi - lo) * 2.2 else 6.5, color="#707070",

@@ -1,5 +1,7 @@
 # coscad plot and simulate --plot: the figures of one run, PNG and SVG, from
-# its JSON and the CSV the JSON names (trace_csv).
+# its JSON and the CSV the JSON names (trace_csv). What each figure shows is
+# checked through DIR/traces/drawn.json (reports/make_figures.py) by
+# tests/plot_checks.py, against closed forms where there are some.
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}/run")
 execute_process(COMMAND "${COSCAD}" simulate --set speed_rpm=2200 --set solver.output_step_deg=0.5
@@ -16,20 +18,30 @@ execute_process(COMMAND "${COSCAD}" plot "${WORK}/run/r.json" --out "${WORK}/plo
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "coscad plot failed: ${rc}")
 endif()
-foreach(dir direct plot)
-  foreach(name acceleration contact_force torque_speed lift_error)
-    set(png "${WORK}/${dir}/figures/${name}.png")
-    set(svg "${WORK}/${dir}/figures/${name}.svg")
+
+# check_png(FILE WIDTH_HEX HEIGHT_HEX): PNG signature, then IHDR width and
+# height (e.g. 900 x 500 px: 9 x 5 in at 100 dpi, reports/make_figures.py).
+function(check_png png width height)
+  file(READ "${png}" head LIMIT 24 HEX)
+  string(SUBSTRING "${head}" 0 16 signature)
+  string(SUBSTRING "${head}" 32 16 size)
+  if(NOT signature STREQUAL "89504e470d0a1a0a" OR NOT size STREQUAL "${width}${height}")
+    message(FATAL_ERROR "${png}: not a ${width} x ${height} (hex) PNG (${head})")
+  endif()
+endfunction()
+function(check_figures dir)
+  foreach(name ${ARGN})
+    set(png "${dir}/figures/${name}.png")
+    set(svg "${dir}/figures/${name}.svg")
     if(NOT EXISTS "${png}" OR NOT EXISTS "${svg}")
       message(FATAL_ERROR "${dir}: ${name}.png or .svg missing")
     endif()
-    # PNG signature, then IHDR width and height: 900 x 500 px (9 x 5 in at
-    # 100 dpi, reports/make_figures.py).
-    file(READ "${png}" head LIMIT 24 HEX)
-    string(SUBSTRING "${head}" 0 16 signature)
-    string(SUBSTRING "${head}" 32 16 size)
-    if(NOT signature STREQUAL "89504e470d0a1a0a" OR NOT size STREQUAL "00000384000001f4")
-      message(FATAL_ERROR "${png}: not a 900 x 500 PNG (${head})")
+    if(name STREQUAL "svaj")
+      check_png("${png}" 00000384 00000384)  # 900 x 900
+    elseif(name STREQUAL "spring_margin")
+      check_png("${png}" 00000384 000002bc)  # 900 x 700
+    else()
+      check_png("${png}" 00000384 000001f4)  # 900 x 500
     endif()
     file(READ "${svg}" text LIMIT 400)
     string(FIND "${text}" "<svg" pos)
@@ -37,24 +49,105 @@ foreach(dir direct plot)
       message(FATAL_ERROR "${svg}: not SVG")
     endif()
   endforeach()
+endfunction()
+# check_not_drawn(DIR NAME TEXT): no figure NAME, and report.html says why.
+function(check_not_drawn dir name text)
+  file(READ "${dir}/report.html" html)
+  string(FIND "${html}" "<p class=\"note\" id=\"note-${name}\">Not drawn: ${text}" pos)
+  if(EXISTS "${dir}/figures/${name}.png" OR pos EQUAL -1)
+    message(FATAL_ERROR "${dir}: ${name} drawn, or report.html lacks the note 'Not drawn: ${text}'")
+  endif()
+endfunction()
+function(plot_check)
+  execute_process(COMMAND python3 "${SOURCE}/tests/plot_checks.py" ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "tests/plot_checks.py ${ARGN}:\n${out}")
+  endif()
+endfunction()
+
+# A trace without the columns of the SVAJ, contact-stress and spring-margin
+# figures (as simulate writes it today, or an older one): those are skipped
+# with a note; the run has no lift error, so no empty lift-error figure.
+foreach(dir direct plot)
+  check_figures("${WORK}/${dir}" acceleration contact_force torque_speed)
+  check_not_drawn("${WORK}/${dir}" svaj "the trace has no column theoretical_lift_m")
+  check_not_drawn("${WORK}/${dir}" spring_margin "the trace has no column spring_force_N")
+  check_not_drawn("${WORK}/${dir}" contact_stress "the trace has no column contact_stress_Pa")
+  check_not_drawn("${WORK}/${dir}" lift_error "this run has no lift error (lift_error.mode = none)")
 endforeach()
+plot_check(titles "${WORK}/plot" "(cycloidal, 2200 rpm)" "0,30,150,210,330,360")
 # The flights are listed for the figures.
 file(READ "${WORK}/plot/traces/index.json" index)
+string(JSON name GET "${index}" 1 name)
 string(JSON nf LENGTH "${index}" 1 flights)
-if(NOT nf EQUAL 2)
-  message(FATAL_ERROR "index.json: ${nf} flights on the contact-force figure, expected 2")
+if(NOT name STREQUAL "contact_force" OR NOT nf EQUAL 2)
+  message(FATAL_ERROR "index.json: ${nf} flights on entry 1 (${name}), expected 2 on contact_force")
 endif()
-# A JSON without its CSV: one line, exit 2, no figures.
+
+# The trace with those columns (computed by tests/plot_checks.py from the
+# trace's own until simulate writes them) and lift-table breaks in the JSON:
+# all figures but the lift error, checked against the closed forms.
+file(MAKE_DIRECTORY "${WORK}/ext")
+plot_check(extend "${WORK}/run/r.json" "${WORK}/run/r.csv" "${WORK}/ext/r.csv")
+string(JSON j SET "${j}" lift_tables "[{\"breaks_deg\": [270.0, 95.5]}]")
+file(WRITE "${WORK}/ext/r.json" "${j}")
+execute_process(COMMAND "${COSCAD}" plot "${WORK}/ext/r.json" --out "${WORK}/ext_plot" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "coscad plot of the extended trace failed: ${rc}")
+endif()
+check_figures("${WORK}/ext_plot" svaj acceleration contact_force contact_stress spring_margin torque_speed)
+check_not_drawn("${WORK}/ext_plot" lift_error "this run has no lift error")
+plot_check(svaj "${WORK}/ext/r.json" "${WORK}/ext/r.csv" "${WORK}/ext_plot")
+
+# Titles name the program as it is: a mixed program lists its laws and
+# shades each segment (the two returns meet at 250 deg); a whole-cam table
+# names its file and shades the segments found in it (the trace's segment
+# column, 63/180/297 deg for this table, within half the 0.5 deg grid), and
+# with a lift error its figure is drawn.
+execute_process(COMMAND "${COSCAD}" simulate "${SOURCE}/data/cases/mixed_program.toml"
+  --set solver.output_step_deg=0.5 --plot "${WORK}/mixed" RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "simulate --plot of the mixed program failed: ${rc}")
+endif()
+plot_check(titles "${WORK}/mixed" "(mixed: cycloidal, user_polynomial, table mixed_program_return.csv, 1500 rpm)"
+  "0,20,140,160,250,340,360")
+execute_process(COMMAND "${COSCAD}" simulate --set program.motion=table
+  --set "program.table_file=${SOURCE}/data/cases/valve_cam_0p5deg.csv" --set lift_error.mode=simulated
+  --set solver.output_step_deg=0.5 --plot "${WORK}/table" RESULT_VARIABLE rc OUTPUT_QUIET)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "simulate --plot of the table cam failed: ${rc}")
+endif()
+plot_check(titles "${WORK}/table" "(table valve_cam_0p5deg.csv, 1500 rpm)" "0,63.25,180.25,297.25,360")
+plot_check(lift_error "${WORK}/table")
+check_figures("${WORK}/table" lift_error)
+
+# Bad input: one line naming the file and the key, exit 2, no figures.
 file(WRITE "${WORK}/lone.json" "{\"case\": {}, \"criteria\": {}}")
 execute_process(COMMAND "${COSCAD}" plot "${WORK}/lone.json" --out "${WORK}/lone" RESULT_VARIABLE rc ERROR_VARIABLE err)
 if(NOT rc EQUAL 2 OR EXISTS "${WORK}/lone")
   message(FATAL_ERROR "plot of a JSON without trace_csv: exit ${rc}: ${err}")
 endif()
+string(JSON bad REMOVE "${j}" case program motion)
+file(WRITE "${WORK}/ext/bad.json" "${bad}")
+execute_process(COMMAND "${COSCAD}" plot "${WORK}/ext/bad.json" --out "${WORK}/bad" RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR EXISTS "${WORK}/bad"
+   OR NOT err MATCHES "bad.json: case.program.motion: expected a string, got nothing \\(missing\\)\n$")
+  message(FATAL_ERROR "plot of a JSON without case.program.motion: exit ${rc}: ${err}")
+endif()
+string(JSON bad SET "${j}" lift_tables 0 breaks_deg "[400]")
+file(WRITE "${WORK}/ext/bad.json" "${bad}")
+execute_process(COMMAND "${COSCAD}" plot "${WORK}/ext/bad.json" --out "${WORK}/bad" RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR EXISTS "${WORK}/bad"
+   OR NOT err MATCHES "lift_tables\\[0\\].breaks_deg\\[0\\]: expected a cam angle in 0..360 deg, got 400")
+  message(FATAL_ERROR "plot of a JSON with a break at 400 deg: exit ${rc}: ${err}")
+endif()
+
 # The page of the figures in a browser (tests/report_browser_test.sh): all
-# four load, no link is broken, and a screenshot is taken.
-execute_process(COMMAND bash "${SOURCE}/tests/report_browser_test.sh" "${WORK}/plot"
+# six load (the SVAJ and spring-margin figures among them), no link is
+# broken, and a screenshot is taken.
+execute_process(COMMAND bash "${SOURCE}/tests/report_browser_test.sh" "${WORK}/ext_plot"
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 string(REGEX MATCH "browser check: ([0-9]+) images loaded" m "${out}")
-if(NOT rc EQUAL 0 OR NOT m OR NOT CMAKE_MATCH_1 EQUAL 4 OR NOT EXISTS "${WORK}/plot/screenshot.png")
+if(NOT rc EQUAL 0 OR NOT m OR NOT CMAKE_MATCH_1 EQUAL 6 OR NOT EXISTS "${WORK}/ext_plot/screenshot.png")
   message(FATAL_ERROR "browser check of the plot page failed:\n${out}\n${err}")
 endif()
