@@ -62,6 +62,11 @@ add_test(NAME cli_cam_geometry COMMAND ${CMAKE_COMMAND}
 add_test(NAME cli_plot COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plot -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_plot.cmake)
+# reports/make_figures.py on synthetic traces: each kind drawn twice to the
+# same bytes, what it shows (the contact-force axis from 0, the spring
+# margin's gaps, breaks and segments) and its refusals of bad input.
+add_test(NAME make_figures_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/reports/make_figures.py
+  --self-test ${CMAKE_CURRENT_BINARY_DIR}/make_figures_self_test)
 add_test(NAME cli_compare COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
   -DSOURCE=${PROJECT_SOURCE_DIR}
