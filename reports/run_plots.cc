@@ -93,9 +93,11 @@ class RunJson {
 
 std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
-// The program as the titles name it, and the segments to shade (empty for
-// a whole-cam table: its segments, given or found in the table, are the
-// trace's segment column; case.program.segment would show the case's).
+// The program as the titles name it, and the segments to shade. For a
+// whole-cam table case.program.segment is the segments used only when the
+// JSON says where they came from (program.segments_source, given or found);
+// a JSON without it may list the case's unused default segments, so the
+// trace's segment column is shaded instead (segments empty).
 struct ProgramView {
   std::string label;
   nlohmann::json segments = nlohmann::json::array();
@@ -103,7 +105,10 @@ struct ProgramView {
 
 ProgramView program_view(const RunJson& in, const nlohmann::json& program) {
   const std::string motion = in.text(program, "motion", "case.program.motion");
-  if (motion == "table") return {"table " + base_name(in.text(program, "table_file", "case.program.table_file")), {}};
+  const bool table = motion == "table";
+  const std::string table_label =
+      table ? "table " + base_name(in.text(program, "table_file", "case.program.table_file")) : "";
+  if (table && in.find(program, "segments_source") == nullptr) return {table_label, {}};
   struct Piece {
     double start_deg, end_deg;
     std::string kind, law;
@@ -123,7 +128,7 @@ ProgramView program_view(const RunJson& in, const nlohmann::json& program) {
                 in.find(s, "end_deg"));
       }
       std::string law;
-      if (kind != "dwell") {
+      if (kind != "dwell" && !table) {
         law = in.find(s, "motion") ? in.text(s, "motion", key + ".motion") : motion;
         if (law == "table") law = "table " + base_name(in.text(s, "table_file", key + ".table_file"));
         if (std::find(laws.begin(), laws.end(), law) == laws.end()) laws.push_back(law);
@@ -133,7 +138,10 @@ ProgramView program_view(const RunJson& in, const nlohmann::json& program) {
     }
   }
   ProgramView view;
-  if (laws.size() <= 1) {
+  if (table) {
+    laws.clear();  // every segment reads the one table
+    view.label = table_label;
+  } else if (laws.size() <= 1) {
     view.label = laws.empty() ? motion : laws.front();
   } else {
     view.label = "mixed: ";

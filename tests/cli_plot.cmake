@@ -101,9 +101,11 @@ plot_check(svaj "${WORK}/ext/r.json" "${WORK}/ext/r.csv" "${WORK}/ext_plot")
 
 # Titles name the program as it is: a mixed program lists its laws and
 # shades each segment (the two returns meet at 250 deg); a whole-cam table
-# names its file and shades the segments found in it (the trace's segment
-# column, 63/180/297 deg for this table, within half the 0.5 deg grid), and
-# with a lift error its figure is drawn.
+# names its file and shades the segments found in it (63/180/297 deg for
+# this table: from the trace's segment column, within half the 0.5 deg
+# grid, or exactly from case.program.segment where the JSON's
+# program.segments_source says they are the segments used), and with a
+# lift error its figure is drawn.
 execute_process(COMMAND "${COSCAD}" simulate "${SOURCE}/data/cases/mixed_program.toml"
   --set solver.output_step_deg=0.5 --plot "${WORK}/mixed" RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
@@ -113,13 +115,25 @@ plot_check(titles "${WORK}/mixed" "(mixed: cycloidal, user_polynomial, table mix
   "0,20,140,160,250,340,360")
 execute_process(COMMAND "${COSCAD}" simulate --set program.motion=table
   --set "program.table_file=${SOURCE}/data/cases/valve_cam_0p5deg.csv" --set lift_error.mode=simulated
-  --set solver.output_step_deg=0.5 --plot "${WORK}/table" RESULT_VARIABLE rc OUTPUT_QUIET)
+  --set solver.output_step_deg=0.5 --json "${WORK}/run/t.json" --csv "${WORK}/run/t.csv" --plot "${WORK}/table"
+  RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "simulate --plot of the table cam failed: ${rc}")
 endif()
-plot_check(titles "${WORK}/table" "(table valve_cam_0p5deg.csv, 1500 rpm)" "0,63.25,180.25,297.25,360")
+plot_check(titles "${WORK}/table" "(table valve_cam_0p5deg.csv, 1500 rpm)" "0,63,180,297,360" 0.25)
 plot_check(lift_error "${WORK}/table")
 check_figures("${WORK}/table" lift_error)
+file(READ "${WORK}/run/t.json" t)
+string(JSON t SET "${t}" case program segments_source "\"found\"")
+string(JSON t SET "${t}" case program segment "[{\"kind\": \"dwell\", \"end_deg\": 63.0}, \
+{\"kind\": \"rise\", \"end_deg\": 180.0}, {\"kind\": \"return\", \"end_deg\": 297.0}, \
+{\"kind\": \"dwell\", \"end_deg\": 360.0}]")
+file(WRITE "${WORK}/run/t_found.json" "${t}")
+execute_process(COMMAND "${COSCAD}" plot "${WORK}/run/t_found.json" --out "${WORK}/table_found" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "coscad plot of the table cam with segments_source failed: ${rc}")
+endif()
+plot_check(titles "${WORK}/table_found" "(table valve_cam_0p5deg.csv, 1500 rpm)" "0,63,180,297,360")
 
 # Bad input: one line naming the file and the key, exit 2, no figures.
 file(WRITE "${WORK}/lone.json" "{\"case\": {}, \"criteria\": {}}")

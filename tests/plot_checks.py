@@ -28,9 +28,10 @@
         w the nominal speed); the contact-force axis including 0; the least
         spring margin drawn equal to the least of OUT.csv's; segments as
         case.program.segment; breaks as lift_tables[i].breaks_deg.
-    plot_checks.py titles DIR TEXT [SEGMENTS]
+    plot_checks.py titles DIR TEXT [SEGMENTS [TOLERANCE_DEG]]
         every title in DIR/traces/drawn.json contains TEXT; with SEGMENTS
-        (e.g. "0,20,140,160,250,340,360") the figures shade those boundaries.
+        (e.g. "0,20,140,160,250,340,360") the figures shade those boundaries
+        (within TOLERANCE_DEG, default 0); the contact-force axis includes 0.
     plot_checks.py lift_error DIR
         the lift-error figure was drawn and is not empty (a curve away from 0).
 
@@ -160,15 +161,20 @@ def svaj(run_path, csv_path, folder):
     return problems
 
 
-def titles(folder, text, segments=None):
+def titles(folder, text, segments=None, tolerance_deg="0"):
     problems = []
-    for name, r in drawn(folder).items():
+    figures = drawn(folder)
+    if "contact_force" in figures:
+        lo, hi = figures["contact_force"]["panels"][0]["y_limits"]
+        if not lo <= 0.0 < hi:
+            problems.append(f"contact_force: axis {lo:g} .. {hi:g} N leaves out 0")
+    for name, r in figures.items():
         if text not in r["title"]:
             problems.append(f"{name}: title {r['title']!r} lacks {text!r}")
         if segments:
             ends = [float(x) for x in segments.split(",")]
             got = [s[0] for s in r["segments"]] + [r["segments"][-1][1]]
-            if got != ends:
+            if len(got) != len(ends) or any(abs(g - e) > float(tolerance_deg) + 1e-9 for g, e in zip(got, ends)):
                 problems.append(f"{name}: segment boundaries {got}, expected {ends}")
     return problems
 
