@@ -233,6 +233,13 @@ void write_run_plots(const std::string& dir, const std::string& csv_text, const 
   }
 
   const std::vector<std::string> columns = csv_columns(csv_text);
+  for (const char* col : {"cam_angle_deg", "segment"}) {  // every figure's x axis and shading
+    if (std::find(columns.begin(), columns.end(), col) == columns.end()) {
+      std::string header = csv_text.substr(0, std::min(csv_text.find('\n'), std::size_t{60}));
+      throw_input_error(source + ": trace_csv", std::string("a coscad simulate trace, its header naming ") + col,
+                        "the header '" + header + "'");
+    }
+  }
   const std::string label = program.label + ", " + format_number(rpm) + " rpm";
   nlohmann::json index = nlohmann::json::array();
   std::vector<std::string> notes;  // per figure: empty when drawn, else why not

@@ -156,6 +156,15 @@ if(NOT rc EQUAL 2 OR EXISTS "${WORK}/bad"
   message(FATAL_ERROR "plot of a JSON with a break at 400 deg: exit ${rc}: ${err}")
 endif()
 
+file(WRITE "${WORK}/ext/other.csv" "angle,lift\n0,0\n")
+string(JSON bad SET "${j}" trace_csv "\"other.csv\"")
+file(WRITE "${WORK}/ext/bad.json" "${bad}")
+execute_process(COMMAND "${COSCAD}" plot "${WORK}/ext/bad.json" --out "${WORK}/bad" RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR EXISTS "${WORK}/bad" OR NOT err MATCHES
+   "bad.json: trace_csv: expected a coscad simulate trace, its header naming cam_angle_deg, got the header 'angle,lift'")
+  message(FATAL_ERROR "plot of a trace that is not one: exit ${rc}: ${err}")
+endif()
+
 # The page of the figures in a browser (tests/report_browser_test.sh): all
 # six load (the SVAJ and spring-margin figures among them), no link is
 # broken, and a screenshot is taken.
