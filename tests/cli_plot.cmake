@@ -14,10 +14,6 @@ string(JSON trace GET "${j}" trace_csv)
 if(NOT trace STREQUAL "r.csv")
   message(FATAL_ERROR "trace_csv is '${trace}', expected r.csv")
 endif()
-execute_process(COMMAND "${COSCAD}" plot "${WORK}/run/r.json" --out "${WORK}/plot" RESULT_VARIABLE rc)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "coscad plot failed: ${rc}")
-endif()
 
 # check_png(FILE WIDTH_HEX HEIGHT_HEX): PNG signature, then IHDR width and
 # height (e.g. 900 x 500 px: 9 x 5 in at 100 dpi, reports/make_figures.py).
@@ -65,27 +61,34 @@ function(plot_check)
   endif()
 endfunction()
 
-# A trace without the columns of the SVAJ, contact-stress and spring-margin
-# figures (as simulate writes it today, or an older one): those are skipped
-# with a note; the run has no lift error, so no empty lift-error figure.
-foreach(dir direct plot)
-  check_figures("${WORK}/${dir}" acceleration contact_force torque_speed)
-  check_not_drawn("${WORK}/${dir}" svaj "the trace has no column theoretical_lift_m")
-  check_not_drawn("${WORK}/${dir}" spring_margin "the trace has no column spring_force_N")
-  check_not_drawn("${WORK}/${dir}" contact_stress "the trace has no column contact_stress_Pa")
-  check_not_drawn("${WORK}/${dir}" lift_error "this run has no lift error (lift_error.mode = none)")
-endforeach()
-plot_check(titles "${WORK}/plot" "(cycloidal, 2200 rpm)" "0,30,150,210,330,360")
+# The run has no lift error: no empty lift-error figure, a note instead.
+check_figures("${WORK}/direct" acceleration contact_force torque_speed)
+check_not_drawn("${WORK}/direct" lift_error "this run has no lift error (lift_error.mode = none)")
+plot_check(titles "${WORK}/direct" "(cycloidal, 2200 rpm)" "0,30,150,210,330,360")
+# coscad plot of a trace without the columns of the SVAJ, contact-stress and
+# spring-margin figures (an older coscad's): those are skipped with a note.
+file(MAKE_DIRECTORY "${WORK}/old")
+plot_check(strip "${WORK}/run/r.csv" "${WORK}/old/r.csv")
+file(COPY "${WORK}/run/r.json" DESTINATION "${WORK}/old")
+execute_process(COMMAND "${COSCAD}" plot "${WORK}/old/r.json" --out "${WORK}/old_plot" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "coscad plot of an older trace failed: ${rc}")
+endif()
+check_figures("${WORK}/old_plot" acceleration contact_force torque_speed)
+check_not_drawn("${WORK}/old_plot" lift_error "this run has no lift error (lift_error.mode = none)")
+check_not_drawn("${WORK}/old_plot" svaj "the trace has no column theoretical_lift_m")
+check_not_drawn("${WORK}/old_plot" spring_margin "the trace has no column spring_force_N")
+check_not_drawn("${WORK}/old_plot" contact_stress "the trace has no column contact_stress_Pa")
 # The flights are listed for the figures.
-file(READ "${WORK}/plot/traces/index.json" index)
+file(READ "${WORK}/old_plot/traces/index.json" index)
 string(JSON name GET "${index}" 1 name)
 string(JSON nf LENGTH "${index}" 1 flights)
 if(NOT name STREQUAL "contact_force" OR NOT nf EQUAL 2)
   message(FATAL_ERROR "index.json: ${nf} flights on entry 1 (${name}), expected 2 on contact_force")
 endif()
 
-# The trace with those columns (computed by tests/plot_checks.py from the
-# trace's own until simulate writes them) and lift-table breaks in the JSON:
+# The trace with those columns (those simulate does not write computed by
+# tests/plot_checks.py from the trace's own) and lift-table breaks in the JSON:
 # all figures but the lift error, checked against the closed forms.
 file(MAKE_DIRECTORY "${WORK}/ext")
 plot_check(extend "${WORK}/run/r.json" "${WORK}/run/r.csv" "${WORK}/ext/r.csv")

@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Checks of `coscad plot` for tests/cli_plot.cmake (standard library only).
 
+    plot_checks.py strip RUN.csv OUT.csv
+        OUT.csv: RUN.csv without the columns below (a trace as an older
+        coscad wrote it).
     plot_checks.py extend RUN.json RUN.csv OUT.csv
-        OUT.csv: RUN.csv with the columns the SVAJ, contact-stress and
-        spring-margin figures read, computed here from the trace's own columns
-        (for traces written before simulate wrote them):
+        OUT.csv: RUN.csv with those of the columns the SVAJ, contact-stress
+        and spring-margin figures read that it lacks, computed here from the
+        trace's own columns (for traces written before simulate wrote them):
           theoretical_lift_m            lift_m (the run has no lift error)
           theoretical_velocity_m_per_s  central differences of lift_m over the
                                         cam's angle cam_angle_actual_deg (the
@@ -58,6 +61,20 @@ def load(path):
         return json.load(f)
 
 
+NEW_COLUMNS = ("theoretical_lift_m", "theoretical_velocity_m_per_s", "theoretical_jerk_m_per_s3",
+               "contact_stress_Pa", "spring_force_N", "spring_required_force_N", "spring_margin")
+
+
+def strip(csv_path, out_path):
+    with open(csv_path, encoding="utf-8", newline="") as f:
+        rows = list(csv.reader(f))
+    keep = [i for i, c in enumerate(rows[0]) if c not in NEW_COLUMNS]
+    with open(out_path, "w", encoding="utf-8", newline="") as f:
+        csv.writer(f, lineterminator="\n").writerows([[r[i] for i in keep] for r in rows])
+    print(f"plot_checks: {out_path}: {len(rows[0]) - len(keep)} columns removed")
+    return 0
+
+
 def extend(run_path, csv_path, out_path):
     run = load(run_path)
     omega = run["case"]["speed_rpm"] * 2.0 * math.pi / 60.0
@@ -83,20 +100,22 @@ def extend(run_path, csv_path, out_path):
 
     velocity = derivative("lift_m")
     jerk = derivative("theoretical_accel_m_per_s2")
-    header = header + ["theoretical_lift_m", "theoretical_velocity_m_per_s", "theoretical_jerk_m_per_s3",
-                       "contact_stress_Pa", "spring_force_N", "spring_required_force_N", "spring_margin"]
+    added = [c for c in NEW_COLUMNS if c not in col]
     for i, r in enumerate(body):
         lift = float(r[col["lift_m"]])
         spring = preload + k * lift
         required = -mass * float(r[col["theoretical_accel_m_per_s2"]])
-        margin = repr(spring / required) if required > 0.0 else ""
-        stress = 1e6 * math.sqrt(max(float(r[col["contact_force_N"]]), 0.0))
-        r += [r[col["lift_m"]], repr(velocity[i]), repr(jerk[i]), repr(stress), repr(spring), repr(required), margin]
+        value = {"theoretical_lift_m": r[col["lift_m"]], "theoretical_velocity_m_per_s": repr(velocity[i]),
+                 "theoretical_jerk_m_per_s3": repr(jerk[i]),
+                 "contact_stress_Pa": repr(1e6 * math.sqrt(max(float(r[col["contact_force_N"]]), 0.0))),
+                 "spring_force_N": repr(spring), "spring_required_force_N": repr(required),
+                 "spring_margin": repr(spring / required) if required > 0.0 else ""}
+        r += [value[c] for c in added]
     with open(out_path, "w", encoding="utf-8", newline="") as f:
         w = csv.writer(f, lineterminator="\n")
-        w.writerow(header)
+        w.writerow(header + added)
         w.writerows(body)
-    print(f"plot_checks: {out_path}: {n} rows, 7 columns added")
+    print(f"plot_checks: {out_path}: {n} rows, {len(added)} columns added")
     return 0
 
 
@@ -193,6 +212,8 @@ def main(argv):
     mode, args = argv[1], argv[2:]
     if mode == "extend":
         return extend(*args)
+    if mode == "strip":
+        return strip(*args)
     problems = {"svaj": svaj, "titles": titles, "lift_error": lift_error}[mode](*args)
     for p in problems:
         print(f"plot_checks: {mode}: {p}")
