@@ -136,6 +136,7 @@ add_library(coscad_validation
   validation/benchmark_compare.cc
   validation/precision_study.cc
   validation/liftoff_study.cc
+  validation/table_rounding_study.cc
   validation/manufactured_solution.cc
   validation/closed_forms.cc
   validation/summary.cc

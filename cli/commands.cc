@@ -197,7 +197,7 @@ int run_lift_error(const LiftErrorCliOptions& o) {
 int run_study_command(const StudyCliOptions& o) {
   const Case c = load_case(o.common);
   require_cuttable(resolve(c));  // the studies' own runs need a cam that can be cut
-  const nlohmann::json j = run_study(o.name, c, o.samples);
+  const nlohmann::json j = run_study(o.name, c, o.samples, o.seed);
   if (!o.common.json.empty()) write_output(o.common.json, j.dump(2) + "\n");
   if (o.common.json != "-") fmt::print("{}\n", j.dump(2));
   return 0;

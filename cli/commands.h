@@ -60,7 +60,8 @@ int run_lift_error(const LiftErrorCliOptions& o);
 struct StudyCliOptions {
   CommonOptions common;
   std::string name;
-  std::size_t samples = 100;  // realisations, for ratings and surge_pairs with lift error
+  std::size_t samples = 100;  // realisations, for ratings and surge_pairs with lift error; tables, table_rounding
+  std::uint64_t seed = 1;     // table_rounding's shifted tables
 };
 int run_study_command(const StudyCliOptions& o);
 

@@ -67,10 +67,12 @@ int main(int argc, char** argv) {
   CLI::App* study = app.add_subcommand("study", "numerical studies and the validation's own (see README)");
   study->add_option("name", study_opts.name,
                     "solvers | convergence | step_table | ringing | jump_speed | precision | ratings | liftoff | "
-                    "surge_pairs | manufactured | rigid_jump | residual_vibration | spring_modes")
+                    "surge_pairs | manufactured | rigid_jump | residual_vibration | spring_modes | table_rounding")
       ->required();
-  study->add_option("--samples", study_opts.samples, "realisations for ratings and surge_pairs (default 100)")
+  study->add_option("--samples", study_opts.samples,
+                    "realisations for ratings and surge_pairs, shifted tables per law for table_rounding (default 100)")
       ->check(CLI::Range(1, 10000000));
+  study->add_option("--seed", study_opts.seed, "seed of table_rounding's shifted tables (default 1)");
   add_case_options(study, study_opts.common);
   coscad::cli::JumpSpeedCliOptions js_opts;
   CLI::App* jump_speed = app.add_subcommand("jump-speed", "lowest cam speed at which the follower loses contact");

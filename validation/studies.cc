@@ -4,6 +4,7 @@
 #include "validation/liftoff_study.h"
 #include "validation/manufactured_solution.h"
 #include "validation/precision_study.h"
+#include "validation/table_rounding_study.h"
 
 #include <algorithm>
 #include <map>
@@ -347,7 +348,7 @@ nlohmann::json surge_pairs_study(const Case& c, std::size_t samples) {
   return out;
 }
 
-nlohmann::json run_study(const std::string& name, const Case& c, std::size_t samples) {
+nlohmann::json run_study(const std::string& name, const Case& c, std::size_t samples, std::uint64_t seed) {
   if (name == "ratings") return ratings_study(c, samples);
   if (name == "jump_speed") return jump_speed_study(c);
   if (name == "precision") return precision_study();
@@ -361,7 +362,13 @@ nlohmann::json run_study(const std::string& name, const Case& c, std::size_t sam
   if (name == "rigid_jump") return rigid_jump_study(c);
   if (name == "residual_vibration") return residual_vibration_study(c);
   if (name == "spring_modes") return spring_modes_study(c);
-  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured rigid_jump residual_vibration spring_modes",
+  if (name == "table_rounding") {
+    TableRoundingOptions o;
+    o.samples = samples;
+    o.seed = seed;
+    return table_rounding_study(c, o);
+  }
+  throw_input_error("study", "one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured rigid_jump residual_vibration spring_modes table_rounding",
                     "'" + name + "'");
 }
 

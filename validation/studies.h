@@ -26,6 +26,7 @@
 //                and cam torques ("difference.contact_force_N.rise_max", ...)
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -45,8 +46,11 @@ nlohmann::json step_table_study(const Case& c);
 nlohmann::json ringing_study(const Case& c);
 
 // By name; throws InputError for an unknown one. `samples` is the number of
-// realisations for studies that take them (ratings with lift error).
-nlohmann::json run_study(const std::string& name, const Case& c, std::size_t samples = 100);
+// realisations for studies that take them (ratings with lift error; the
+// shifted tables per law of table_rounding), `seed` the seed of those that
+// draw their own (table_rounding).
+nlohmann::json run_study(const std::string& name, const Case& c, std::size_t samples = 100,
+                         std::uint64_t seed = 1);
 
 // Monte Carlo realisations, memoised for the life of the process by the
 // resolved case, the count and the seed: the validation suites ask for the
