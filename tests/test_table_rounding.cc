@@ -212,6 +212,15 @@ TEST_CASE("study table_rounding: its tables, the spread over equally valid ones 
       CHECK(r["fine"]["criteria"]["rms_deviation_m_per_s2"].get<double>() == b.rms_deviation_m_per_s2);
       CHECK(r["fine"]["criteria"]["contact_force_N"]["rise_min"].get<double>() == *b.contact_force_rise_min_N);
       CHECK(r["coarse"]["spread"]["rms_deviation_m_per_s2"]["tables"].get<std::size_t>() == 40);
+      // Splitting each stroke at its velocity maximum, not by the sign of
+      // each sample's acceleration, gives the laws' own split: the four
+      // laws' forces are unchanged, and 4-5-6-7's come within 1 % at 0.1 um.
+      const double split = r["fine"]["split_at_velocity_maximum"]["forces_torques_max_relative_difference"];
+      if (law == "polynomial_4567") {
+        CHECK(split <= kIssueForceRel);
+      } else {
+        CHECK(split == r["fine"]["forces_torques_max_relative_difference"].get<double>());
+      }
     }
   }
 

@@ -83,6 +83,38 @@ Criteria criteria_by_law_sign(const SimulationResult& r, const CamProgram& law) 
   return compute_criteria(cycle, *r.program, r.derived.omega_rad_per_s);
 }
 
+// The run's criteria with each rise and return split where its fitted
+// velocity is largest (sampled every 0.01 degree) instead of by the sign of
+// each sample's acceleration: for the laws the same split (their
+// acceleration changes sign once, at the velocity maximum), for a table
+// one that a near-zero acceleration at the stroke's ends cannot flip.
+Criteria criteria_split_at_velocity_maximum(const SimulationResult& r) {
+  const CamProgram& p = *r.program;
+  std::vector<double> split_rad(p.segments().size(), 0.0);
+  for (std::size_t i = 0; i < p.segments().size(); ++i) {
+    const Segment& seg = p.segments()[i];
+    if (seg.kind == SegmentKind::dwell) continue;
+    const int n = static_cast<int>(std::lround((seg.end_rad - seg.start_rad) * 180.0 / std::numbers::pi / 0.01));
+    double best = -1.0;
+    for (int k = 0; k <= n; ++k) {
+      const double th = seg.start_rad + (seg.end_rad - seg.start_rad) * k / n;
+      const double v = std::abs(p.at(th).ds);
+      if (v > best) best = v, split_rad[i] = th;
+    }
+  }
+  std::vector<SystemSample> cycle = r.cycle;
+  for (SystemSample& s : cycle) {
+    const Segment& seg = p.segments()[s.segment];
+    if (seg.kind == SegmentKind::dwell) continue;
+    const bool before = wrap_angle(s.cam_angle_rad) < split_rad[s.segment];
+    // A rise accelerates before its velocity maximum, a return decelerates.
+    s.theoretical_accel_m_per_s2 = (seg.kind == SegmentKind::rise) == before ? 1.0 : -1.0;
+  }
+  // Only the force criteria are read from this: the RMS and peak deviations
+  // of the signs are meaningless.
+  return compute_criteria(cycle, p, r.derived.omega_rad_per_s);
+}
+
 // Largest |S'' - s''| w^2 of the fitted program against the law's, over the
 // first and last kEndDeg of each rise and return, and over the rest of them.
 constexpr double kEndDeg = 3.0;
@@ -130,6 +162,13 @@ nlohmann::json rounding_json(const Case& closed, const CamProgram& law, const Cr
   nlohmann::json by_sign = nlohmann::json::object();
   put_differences(by_sign, criteria_by_law_sign(run, law), reference);
   j["by_law_sign"] = by_sign;
+  const Criteria split = criteria_split_at_velocity_maximum(run);
+  double split_worst = 0.0;
+  for (const Criterion& k : kCriteria) {
+    const auto ref = k.get(reference), v = k.get(split);
+    if (k.force_or_torque && ref && v) split_worst = std::max(split_worst, std::abs(relative(*v, *ref)));
+  }
+  j["split_at_velocity_maximum"] = {{"forces_torques_max_relative_difference", split_worst}};
   j["fit_acceleration_error_m_per_s2"] = fit_acceleration_error(*table.program, law, run.derived.omega_rad_per_s);
 
   // The law's rows to every digit, fitted as if rounded to q (the same dy

@@ -66,6 +66,9 @@ struct TableRoundingOptions {
 //       "forces_torques_max_relative_difference": of the unshifted table;
 //     "by_law_sign": the same run with its samples sorted into the force
 //       criteria by the sign of the law's acceleration, not the fit's;
+//     "split_at_velocity_maximum": {"forces_torques_max_relative_difference"}
+//       of the same run with each stroke split where its fitted velocity is
+//       largest instead of by the sign of each sample's acceleration;
 //     "fit_acceleration_error_m_per_s2": {"stroke_ends_max", "interior_max"},
 //       the largest |S'' - s''| w^2 of the fitted program in the first and
 //       last 3 degrees of each stroke and in the rest of it;
