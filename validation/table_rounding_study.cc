@@ -61,12 +61,13 @@ constexpr double kUnroundedQuantum_m = 1e-15;
 
 double relative(double value, double reference) { return (value - reference) / std::abs(reference); }
 
-// The table case: the closed-form case's program as rows, its segments given.
+// The table case: the closed-form case's program as rows, its segments
+// given; the case's program.table_smoothing, if any, is the fit's SM (the
+// default fit without it), its rounding the table's own.
 Case table_case(const Case& closed, LiftTable table) {
   Case t = closed;
   t.model.program.motion = "table";
   t.model.program.table = std::make_shared<const LiftTable>(std::move(table));
-  t.model.program.table_smoothing.reset();
   t.model.program.table_rounding_m.reset();
   t.files.program_table.clear();
   t.program_segments_given = true;

@@ -4,7 +4,8 @@
 // acceleration at both ends of a stroke and no interior step), the case's
 // program under that law is run in closed form, and again as a whole-cam
 // table (program.motion = "table", the case's segments given, default fit
-// settings) of its lift every 0.5 degree rounded to a quantum q:
+// settings unless the case sets program.table_smoothing) of its lift every
+// 0.5 degree rounded to a quantum q:
 //
 //   fine    q = 0.1 um: one table, the lift rounded to the nearest
 //           multiple of q; its criteria and their relative differences
