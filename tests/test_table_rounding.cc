@@ -285,7 +285,21 @@ TEST_CASE("study table_rounding: its tables, the spread over equally valid ones 
       INFO(law);
       const nlohmann::json& u = j["laws"][law]["fine"]["unrounded"];
       CHECK(std::abs(u["rms_relative_difference"].get<double>() - value) <= kMeasuredAtol);
-      // And its acceleration departs from the law's most in the first and
+      // Told the rows are exact (fitted as 1 nm), the fit converges to the
+    // law: its RMS deviation within 1 % (measured 0.0-0.4 %); and
+    // 4-5-6-7's excess falls steadily with the rounding the fit is told
+    // (measured +690 % at 10 um to +7 % at 10 nm).
+    constexpr double kConvergedRel = 0.01;
+    const nlohmann::json& scan = j["laws"][law]["unrounded_fitted_as"];
+    REQUIRE(scan.size() == 8);
+    CHECK(scan.back()["rounding_m"].get<double>() == 1e-9);
+    CHECK(std::abs(scan.back()["rms_relative_difference"].get<double>()) <= kConvergedRel);
+    if (law == "polynomial_4567") {
+      for (std::size_t i = 1; i < scan.size(); ++i) {
+        CHECK(scan[i]["rms_relative_difference"].get<double>() < scan[i - 1]["rms_relative_difference"].get<double>());
+      }
+    }
+    // And its acceleration departs from the law's most in the first and
       // last 3 degrees of the strokes for the two polynomials (4x the interior).
       if (law == "polynomial_345" || law == "polynomial_4567") {
         const nlohmann::json& e = u["fit_acceleration_error_m_per_s2"];

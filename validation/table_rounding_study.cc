@@ -58,6 +58,8 @@ nlohmann::json criteria_json(const Criteria& c) {
 
 // Below any rounding a table is written to: rows "to every digit".
 constexpr double kUnroundedQuantum_m = 1e-15;
+// The roundings the unrounded rows are fitted as, 10 um to 1 nm.
+constexpr double kScanRoundings_m[] = {1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 1e-9};
 
 double relative(double value, double reference) { return (value - reference) / std::abs(reference); }
 
@@ -255,7 +257,19 @@ nlohmann::json table_rounding_study(const Case& c, const TableRoundingOptions& o
     const Setup setup = resolve(closed);
     const Criteria reference = simulate(setup).criteria;
     const CamProgram& program = *setup.program;
+    // The fit's own part against the rounding it is told: unrounded rows
+    // fitted with the dy of each q.
+    nlohmann::json scan = nlohmann::json::array();
+    for (double q : kScanRoundings_m) {
+      Case exact = table_case(closed, rounded_lift_table(program, o.step_deg, kUnroundedQuantum_m, 0.0));
+      exact.model.program.table_rounding_m = q;
+      const Criteria e = simulate_case(exact).criteria;
+      scan.push_back({{"rounding_m", q},
+                      {"rms_deviation_m_per_s2", e.rms_deviation_m_per_s2},
+                      {"rms_relative_difference", relative(e.rms_deviation_m_per_s2, reference.rms_deviation_m_per_s2)}});
+    }
     laws[law] = {{"closed_form", criteria_json(reference)},
+                 {"unrounded_fitted_as", scan},
                  {"fine", rounding_json(closed, program, reference, o.fine_rounding_m, o)},
                  {"coarse", rounding_json(closed, program, reference, o.coarse_rounding_m, o)}};
   }

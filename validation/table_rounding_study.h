@@ -60,6 +60,9 @@ struct TableRoundingOptions {
 
 // JSON {"step_deg", "samples", "seed", "method", "laws": {law: {
 //   "closed_form": {criteria},
+//   "unrounded_fitted_as": [{"rounding_m", "rms_deviation_m_per_s2",
+//     "rms_relative_difference"}]: the law's rows to every digit fitted with
+//     the dy of q = 10 um ... 1 nm, the fit's own part against q;
 //   "fine" and "coarse": {
 //     "rounding_m",
 //     "criteria", "relative_difference" (per criterion, (table - closed form)
