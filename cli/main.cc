@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
   study->add_option("--samples", study_opts.samples,
                     "realisations for ratings and surge_pairs, shifted tables per law for table_rounding (default 100)")
       ->check(CLI::Range(1, 10000000));
-  study->add_option("--seed", study_opts.seed, "seed of table_rounding's shifted tables (default 1)");
+  study->add_option("--seed", study_opts.seed, "seed of table_rounding's shifted tables (default 1)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));  // as lift_error.seed
   add_case_options(study, study_opts.common);
   coscad::cli::JumpSpeedCliOptions js_opts;
   CLI::App* jump_speed = app.add_subcommand("jump-speed", "lowest cam speed at which the follower loses contact");

@@ -45,7 +45,7 @@ expect_failure("coscad: error: solver rk4: state 2 is not finite at t = "
   simulate --set solver.step_deg=0.5 --set solver.output_step_deg=0.5 --json out.json --csv out.csv)
 expect_failure("coscad: error: --set: solver.rtol: expected a number in (0, 0.1] (relative, rk45, dop853 and cvode), got -1"
   simulate --set solver.method=rk45 --set solver.rtol=-1 --json out.json)
-expect_failure("coscad: error: study: expected one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured rigid_jump residual_vibration spring_modes, got 'fourier'"
+expect_failure("coscad: error: study: expected one of solvers convergence step_table ringing jump_speed precision ratings liftoff surge_pairs manufactured rigid_jump residual_vibration spring_modes table_rounding, got 'fourier'"
   study fourier --json out.json)
 expect_failure("--repeat: Value 0 not in range 1 to 1000"
   simulate --repeat 0 --json out.json)
@@ -53,6 +53,10 @@ expect_failure("coscad: error: --set: solver.rk45_beta: expected a number in [0,
   simulate --set solver.method=rk45 --set solver.rk45_beta=-0.1 --json out.json)
 expect_failure("--samples: Value 0 not in range 1 to 10000000"
   study surge_pairs --samples 0 --json out.json)
+expect_failure("--seed: Value -3 not in range 0 to 9007199254740992"
+  study table_rounding --seed -3 --json out.json)
+expect_failure("coscad: error: program.motion: expected a law for study table_rounding"
+  study table_rounding --set program.motion=table --set program.table_file=${DATA}/../../data/cases/valve_cam_0p5deg.csv --json out.json)
 expect_failure("coscad: error: --set: speed_rpm: expected a number in (0, 100000] rpm, got the text 'fast'"
   sweep speed_rpm=1500,fast --json out.json)
 expect_failure("coscad: error: --set: spring.stifness_N_per_m: expected a known case key (did you mean spring.stiffness_N_per_m?), got an unknown key"
