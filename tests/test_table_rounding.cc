@@ -151,7 +151,7 @@ TEST_CASE("a shifted rounding grid keeps every row within half a quantum of the 
   CHECK(offsets.size() == 20);
 }
 
-TEST_CASE("at 0.1 um, forces and torques are within 1 % for four laws; RMS deviation within 5 % for two",
+TEST_CASE("at 0.1 um forces and torques are within 1 % for four laws and the RMS deviation within 5 % for two",
           "[table][rounding]") {
   struct Expect {
     const char* law;
@@ -197,7 +197,7 @@ TEST_CASE("at 0.1 um, forces and torques are within 1 % for four laws; RMS devia
 
 // One test case (one process under ctest) for the study's figures: the
 // study runs once, about 3 s on two cores.
-TEST_CASE("study table_rounding: its tables, the spread over equally valid ones and the fit's own part",
+TEST_CASE("study table_rounding: its tables with the spread over equally valid ones and the fit's own part",
           "[table][rounding]") {
   SECTION("the study runs the tables it describes") {
     // Its unshifted 0.1 um table is this file's own tabulation: the same runs, the same bits.
