@@ -58,6 +58,10 @@ add_test(NAME cli_simulate_outputs COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_outputs
   -DCASES=${PROJECT_SOURCE_DIR}/data/cases -DISA=${COSCAD_ISA_RESOLVED}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_simulate_outputs.cmake)
+add_test(NAME cli_table_verbs COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_table_verbs
+  -DCASES=${PROJECT_SOURCE_DIR}/data/cases
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_table_verbs.cmake)
 add_test(NAME cli_cam_geometry COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_cam_geometry
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_cam_geometry.cmake)
