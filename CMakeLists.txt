@@ -72,6 +72,7 @@ add_library(coscad_reference
   reference/periodic_smoothing_spline.cc
   reference/rest_smoothing_spline.cc
   reference/lift_table.cc
+  reference/table_breaks.cc
   reference/lift_error.cc
   reference/rigid_kinematics.cc
 )

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "reference/input_error.h"
@@ -33,7 +34,8 @@ std::size_t table_fit_count() { return fits_made.load(std::memory_order_relaxed)
 
 TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, double end_deg,
                        std::optional<double> rounding_m, std::optional<double> smoothing,
-                       std::optional<double> start_level_m, std::optional<double> end_level_m) {
+                       std::optional<double> start_level_m, std::optional<double> end_level_m,
+                       std::span<const double> breaks_deg, const std::string& breaks_key) {
   fits_made.fetch_add(1, std::memory_order_relaxed);
   const std::size_t rows = t.angle_deg.size();
   if (rows < kMinTableRows) {
@@ -116,14 +118,17 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
     knot_deg_.push_back(t.angle_deg[i]);
   }
   summary_.points = x.size();
+  summary_.rows = periodic ? rows : used.size();
+  summary_.smoothing_per_point = periodic ? 1.0 : 4.0;
+  const std::vector<double> y_table = y;
+  fit_steps(y, breaks_deg, breaks_key, periodic, start_deg, end_deg, x);
   // Default SM: N for the periodic fit (the chi-square of the rounding);
   // 4 N for a rest-to-rest fit, whose ends hold the corners the periodic
   // fit would round: what is left to smooth is the rounding ripple inside,
   // which excites the follower's residual vibration (the RMS deviation
   // measured 1.04-1.36 times the closed form's at N, 1.00-1.11 at 4 N, for
   // the five C2 laws at 0.5 and 1 deg; docs/lift-tables.md).
-  constexpr double kRestSmoothingPerRow = 4.0;
-  const double rows_sm = static_cast<double>(x.size()) * (periodic ? 1.0 : kRestSmoothingPerRow);
+  const double rows_sm = static_cast<double>(x.size()) * summary_.smoothing_per_point;
   summary_.smoothing = smoothing ? *smoothing : rows_sm;
   summary_.smoothing_default = !smoothing.has_value();
   if (periodic) {
@@ -140,15 +145,34 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
   }
   double sum2 = 0.0;
   for (std::size_t k = 0; k < used.size(); ++k) {
-    const double r = spline_->a()[k] - t.lift_m[used[k]];
+    // Without steps the fitted value at a knot is the spline's a_k; with
+    // them, the spline plus the steps' functions there.
+    const double fitted = steps_.empty() ? spline_->a()[k] : at(x[k]).s;
+    const double r = fitted - t.lift_m[used[k]];
     summary_.max_deviation_m = std::max(summary_.max_deviation_m, std::abs(r));
     sum2 += r * r;
   }
   summary_.rms_deviation_m = std::sqrt(sum2 / static_cast<double>(used.size()));
+  report_smoothed_steps(x, y_table, periodic);
 }
 
 LiftValues TableCurve::at(double theta) const {
   const SplineValue v = spline_->at(theta);
+  if (!steps_.empty()) {
+    LiftValues out = spline_values(theta, v);
+    for (const Step& st : steps_) {
+      const LiftValues p = st.shape.at(theta);
+      out.s += st.size * p.s;
+      out.ds += st.size * p.ds;
+      out.d2s += st.size * p.d2s;
+      out.d3s += st.size * p.d3s;
+    }
+    return out;
+  }
+  return spline_values(theta, v);
+}
+
+LiftValues TableCurve::spline_values(double theta, const SplineValue& v) const {
   // d3s: 6 d_i of the interval (0 beyond the ends, where the curve is a line or at rest).
   const auto k = spline_->knots();
   double w = theta;
@@ -159,6 +183,144 @@ LiftValues TableCurve::at(double theta) const {
     if (i + 1 < k.size()) d3 = 6.0 * spline_->d()[i];
   }
   return {v.s, v.ds, v.d2s, d3};
+}
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// A found step is told apart from a given one nearer than this many spacings.
+constexpr double kSameStepSpacings = 3.0;
+// A step the fit rounds away is reported when its estimate is this many
+// standard deviations from zero and at least this share of the fitted
+// curve's largest |S''| (below it, the truncation of the local cubics on a
+// table written with every digit).
+constexpr double kSmoothedSignificance = 4.0;
+constexpr double kSmoothedRelative = 0.02;
+// The quantum of a lift written with every digit: the rounding of a double.
+double effective_quantum(double q, const std::vector<double>& y) {
+  double big = 0.0;
+  for (double v : y) big = std::max(big, std::abs(v));
+  return std::max(q, 4.0 * std::numeric_limits<double>::epsilon() * big);
+}
+}  // namespace
+
+void TableCurve::fit_steps(std::vector<double>& y, std::span<const double> breaks_deg, const std::string& breaks_key,
+                           bool periodic, double start_deg, double end_deg, const std::vector<double>& x) {
+  // Given breaks: in the fit's range, increasing.
+  const double lo_deg = periodic ? 0.0 : start_deg, hi_deg = periodic ? 360.0 : end_deg;
+  std::vector<double> at;  // radians
+  std::vector<bool> given;
+  for (std::size_t i = 0; i < breaks_deg.size(); ++i) {
+    const double b = breaks_deg[i];
+    const bool inside = periodic ? (b >= 0.0 && b < 360.0) : (b >= start_deg - kAngleMatchDeg && b <= end_deg + kAngleMatchDeg);
+    if (!std::isfinite(b) || !inside || (i > 0 && !(b > breaks_deg[i - 1]))) {
+      throw_input_error(breaks_key + "[" + std::to_string(i + 1) + "]",
+                        "a cam angle in [" + format_number(lo_deg) + (periodic ? ", 360)" : ", " + format_number(hi_deg) + "]") +
+                            " deg, the fit of " + summary_.source + ", after the previous break",
+                        format_number(b) + " deg");
+    }
+    double r = b * kDegToRad;
+    if (!periodic) r = std::clamp(r, x.front(), x.back());
+    at.push_back(r);
+    given.push_back(true);
+  }
+  const double spacing = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
+  const double period = periodic ? kTwoPi : 0.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  const double q_eff = effective_quantum(summary_.rounding_m, y);
+  for (const StepCandidate& c : find_steps(x, y, q_eff, period)) {
+    bool near_given = false;
+    for (std::size_t i = 0; i < breaks_deg.size(); ++i) {
+      double d = std::abs(c.at_rad - at[i]);
+      if (periodic) d = std::min(d, kTwoPi - d);
+      if (d <= kSameStepSpacings * spacing) near_given = true;
+    }
+    if (near_given) continue;
+    const double excess = std::abs(c.sum_m);
+    if (excess >= kFoundOverRounding * c.rounding_bound_m && excess >= kFoundOverSmooth * 3.0 * c.smooth_m) {
+      // The centroid is off by the smooth curve's share of the spike; the
+      // local fit's residual places the step to a small share of the spacing.
+      at.push_back(refine_step_angle(x, y, period, c.at_rad, 0.5 * spacing, -inf, inf));
+      given.push_back(false);
+    } else {
+      unhonoured_.push_back(c);
+    }
+  }
+  std::vector<std::size_t> order(at.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return at[a] < at[b]; });
+  const std::size_t n = order.size();
+  const double dy = summary_.dy_m;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double b = at[order[k]];
+    double lo = -inf, hi = inf;
+    if (n > 1 || !periodic) {
+      if (k > 0) lo = at[order[k - 1]];
+      else if (periodic) lo = at[order[n - 1]] - kTwoPi;
+      if (k + 1 < n) hi = at[order[k + 1]];
+      else if (periodic) hi = at[order[0]] + kTwoPi;
+    }
+    int side = 0;
+    if (!periodic && b <= x.front() + 1e-9 * spacing) side = 1;
+    if (!periodic && b >= x.back() - 1e-9 * spacing) side = -1;
+    const StepEstimate e = estimate_step(x, y, dy, period, b, side, lo, hi);
+    const bool is_given = given[order[k]];
+    if (!e.ok) {
+      if (!is_given) continue;
+      throw_input_error(breaks_key, "breaks with at least 4 table rows of " + summary_.source +
+                                        " between each and the next break or the end of the fit",
+                        format_number(b / kDegToRad) + " deg");
+    }
+    const double deg = b / kDegToRad;
+    summary_.breaks.push_back({periodic && deg >= 360.0 ? deg - 360.0 : deg, e.step, e.sd, is_given});
+    steps_.push_back({periodic ? StepFunction::periodic(b, kTwoPi) : StepFunction::at_rest(b, x.front(), x.back()), e.step});
+    break_rad_.push_back(b);
+    break_side_.push_back(side);
+  }
+  if (steps_.empty()) return;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (const Step& st : steps_) y[i] -= st.size * st.shape.at(x[i]).s;
+  }
+}
+
+void TableCurve::report_smoothed_steps(const std::vector<double>& x, const std::vector<double>& y, bool periodic) {
+  double peak = 0.0;  // the fitted curve's largest |S''| at the knots
+  for (double v : x) peak = std::max(peak, std::abs(at(v).d2s));
+  const double period = periodic ? kTwoPi : 0.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  const auto nearest = [&](double b, double& lo, double& hi) {
+    lo = -inf, hi = inf;
+    for (double r : break_rad_) {
+      if (r < b && r > lo) lo = r;
+      if (r > b && r < hi) hi = r;
+    }
+  };
+  const auto consider = [&](double b, int side) {
+    double lo, hi;
+    nearest(b, lo, hi);
+    const StepEstimate e = estimate_step(x, y, summary_.dy_m, period, b, side, lo, hi);
+    if (!e.ok) return;
+    if (std::abs(e.step) > kSmoothedSignificance * e.sd && std::abs(e.step) >= kSmoothedRelative * peak) {
+      const double deg = b / kDegToRad;
+      summary_.smoothed_steps.push_back({periodic && deg >= 360.0 ? deg - 360.0 : deg, e.step, e.sd, false});
+    }
+  };
+  if (!periodic) {
+    // The ends of a rest-to-rest fit hold S'' = 0: a table that arrives with
+    // an acceleration of its own steps there.
+    bool start_held = false, end_held = false;
+    for (int s : break_side_) start_held |= s == 1, end_held |= s == -1;
+    if (!start_held) consider(x.front(), 1);
+    if (!end_held) consider(x.back(), -1);
+  }
+  for (const StepCandidate& c : unhonoured_) consider(c.at_rad, 0);
+  std::sort(summary_.smoothed_steps.begin(), summary_.smoothed_steps.end(),
+            [](const TableStep& a, const TableStep& b) { return a.angle_deg < b.angle_deg; });
+}
+
+std::vector<double> TableCurve::break_angles_rad() const {
+  std::vector<double> out;
+  for (double b : break_rad_) out.push_back(b >= kTwoPi ? b - kTwoPi : b);
+  return out;
 }
 
 std::vector<double> TableCurve::fitted_at_knots() const {

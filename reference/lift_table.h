@@ -18,11 +18,13 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "reference/lift.h"
 #include "reference/smoothing_spline.h"
+#include "reference/table_breaks.h"
 
 namespace coscad {
 
@@ -34,17 +36,31 @@ struct LiftTable {
   double detected_rounding_m = 0.0; // quantum of the written decimals
 };
 
+// A step of the acceleration in a table (docs/lift-tables.md, "Corners").
+struct TableStep {
+  double angle_deg = 0.0;
+  double step_m_per_rad2 = 0.0;     // S''(after) - S''(before), estimated from the rows
+  double step_sd_m_per_rad2 = 0.0;  // its standard deviation from the rounding
+  bool given = false;               // program.table_breaks_deg; else found in the table
+};
+
 // How a table was fitted: what the output reports.
 struct TableFitSummary {
   std::string source;
   bool periodic = false;       // whole cam
   double start_deg = 0.0, end_deg = 360.0;
-  std::size_t points = 0;      // rows used
+  std::size_t rows = 0;        // table rows read in [start, end] (a periodic table's 360 row too)
+  std::size_t points = 0;      // knots of the fit (a periodic table's 360 row is its 0 row)
   double rounding_m = 0.0;     // q
   bool rounding_stated = false;
   double dy_m = 0.0;           // q / sqrt(12)
   double smoothing = 0.0;      // SM
   bool smoothing_default = true;
+  double smoothing_per_point = 1.0;  // the default's SM / N: 1 periodic, 4 rest to rest
+  // Steps the fit honours (continuous lift and slope, the step in S''), and
+  // steps the rows show that the smooth fit rounds away (with their size).
+  std::vector<TableStep> breaks;
+  std::vector<TableStep> smoothed_steps;
   double max_deviation_m = 0.0;  // max |S(x_i) - y_i|
   double rms_deviation_m = 0.0;
 };
@@ -60,20 +76,40 @@ class TableCurve {
   // the rounding) and closes. One segment: the rows inside [start, end] deg,
   // which the table must cover; the fit is at rest at both ends, at
   // start_level_m (the level the program reaches there; unset: the first
-  // row's lift) and at end_level_m (unset: the last row's). Throws
+  // row's lift) and at end_level_m (unset: the last row's). breaks_deg:
+  // given steps of the acceleration (in the fit's range; a rest-to-rest
+  // fit's may be at its ends), besides those found in the rows. Throws
   // InputError naming the file and the line.
   TableCurve(const LiftTable& table, bool periodic, double start_deg, double end_deg,
              std::optional<double> rounding_m, std::optional<double> smoothing,
-             std::optional<double> start_level_m, std::optional<double> end_level_m = std::nullopt);
+             std::optional<double> start_level_m, std::optional<double> end_level_m = std::nullopt,
+             std::span<const double> breaks_deg = {}, const std::string& breaks_key = "program.table_breaks_deg");
 
   LiftValues at(double theta_rad) const;  // d3s from the cubic's d
   const TableFitSummary& summary() const { return summary_; }
   // The fitted lift at the table's rows (the segment finder reads these).
   const std::vector<double>& knot_angles_deg() const { return knot_deg_; }
   std::vector<double> fitted_at_knots() const;
+  // The honoured steps' angles (radians), where S'' jumps.
+  std::vector<double> break_angles_rad() const;
 
  private:
+  // Validates the given breaks, finds steps in the rows, estimates every
+  // honoured step and takes its function off y (the spline fits the rest).
+  void fit_steps(std::vector<double>& y, std::span<const double> breaks_deg, const std::string& breaks_key,
+                 bool periodic, double start_deg, double end_deg, const std::vector<double>& x);
+  // Steps the rows show that the fit does not honour (summary_.smoothed_steps).
+  void report_smoothed_steps(const std::vector<double>& x, const std::vector<double>& y, bool periodic);
+  LiftValues spline_values(double theta, const SplineValue& v) const;
+  struct Step {
+    StepFunction shape;
+    double size;  // J
+  };
   std::optional<SmoothingSpline> spline_;  // set by the constructor
+  std::vector<Step> steps_;                // S = spline + sum J phi
+  std::vector<StepCandidate> unhonoured_;  // found spikes below the honouring bounds
+  std::vector<double> break_rad_;          // honoured steps, as fitted (unwrapped)
+  std::vector<int> break_side_;            // 0 interior, +1 a rest fit's start, -1 its end
   TableFitSummary summary_;
   std::vector<double> knot_deg_;
 };

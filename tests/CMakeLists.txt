@@ -139,3 +139,4 @@ if(COSCAD_DPKG_DEB AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     -DPYTHON=${COSCAD_PYTHON_EXECUTABLE}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/debian_package.cmake)
 endif()
+coscad_add_test(test_table_breaks test_table_breaks.cc)
