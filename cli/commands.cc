@@ -62,11 +62,33 @@ void print_program_reports(const std::vector<TableFitSummary>& fits, const std::
   for (const std::string& w : warnings) fmt::print(stderr, "coscad: warning: {}\n", w);
   if (!to_stdout) return;
   for (const TableFitSummary& f : fits) {
-    fmt::print("lift table {}: {} points, rounding {:.3g} m ({}), dy = {:.3g} m, SM = {:.6g} ({}); "
+    // Rows as read and points of the fit: a whole-cam table's 360 row is its 0 row.
+    const std::string rows = f.rows == f.points
+                                 ? fmt::format("{} rows", f.rows)
+                                 : fmt::format("{} rows, {} points (the 360 row is the 0 row)", f.rows, f.points);
+    const std::string sm_source = !f.smoothing_default          ? "given"
+                                  : f.smoothing_per_point == 1.0 ? "default, the number of points"
+                                                                 : fmt::format("default, {:g} times the number of points",
+                                                                               f.smoothing_per_point);
+    fmt::print("lift table {} {:g}-{:g} deg: {}, rounding {:.3g} m ({}), dy = {:.3g} m, SM = {:.6g} ({}); "
                "fit departs from the table by max {:.3g} m, RMS {:.3g} m\n",
-               f.source, f.points, f.rounding_m, f.rounding_stated ? "stated" : "from its decimals", f.dy_m,
-               f.smoothing, f.smoothing_default ? "default, the number of points" : "given", f.max_deviation_m,
-               f.rms_deviation_m);
+               f.source, f.start_deg, f.end_deg, rows, f.rounding_m, f.rounding_stated ? "stated" : "from its decimals",
+               f.dy_m, f.smoothing, sm_source, f.max_deviation_m, f.rms_deviation_m);
+    const auto steps = [](const std::vector<TableStep>& v, bool with_origin) {
+      std::string s;
+      for (const TableStep& b : v) {
+        s += fmt::format("{}{:.4f} deg ({:+.4g} m/rad^2{})", s.empty() ? "" : ", ", b.angle_deg, b.step_m_per_rad2,
+                         with_origin ? (b.given ? ", given" : ", found") : "");
+      }
+      return s;
+    };
+    if (!f.breaks.empty()) {
+      fmt::print("  acceleration steps kept (lift and slope continuous): {}\n", steps(f.breaks, true));
+    }
+    if (!f.smoothed_steps.empty()) {
+      fmt::print("  acceleration steps the fit smooths away (program.table_breaks_deg keeps them): {}\n",
+                 steps(f.smoothed_steps, false));
+    }
   }
 }
 

@@ -120,6 +120,14 @@ const std::vector<KeyDef>& registry() {
                                 {0.0, 1e9, false, false}, "SM",
                                 [](Case& c) -> std::optional<double>& { return c.model.program.table_smoothing; },
                                 "the number of table rows N for a periodic fit, 4 N for a stroke fitted from rest to rest"));
+    {
+      KeyDef d{"program.table_breaks_deg", Type::number_list,
+               "(cam angles in deg, increasing, where the table's acceleration steps: the fit keeps lift and slope continuous there)",
+               {}, {}, "", {}, {}};
+      d.set = [](Case& c, const CaseValue& v) { c.model.program.table_breaks_deg = std::get<std::vector<double>>(v); };
+      d.get = [](const Case& c) -> CaseValue { return c.model.program.table_breaks_deg; };
+      k.push_back(d);
+    }
     k.push_back(optional_number("program.table_rounding_m", "m (the rounding of the tabulated lifts)",
                                 {0.0, 0.01, true, false}, "",
                                 [](Case& c) -> std::optional<double>& { return c.model.program.table_rounding_m; },
@@ -333,6 +341,10 @@ const std::vector<SegmentField>& segment_fields() {
       {"table_smoothing", Type::number, "(dimensionless)", {0.0, 1e9, false, false}, {}, "program.table_smoothing",
        [](SegmentSpec& s, const CaseValue& v) { s.table_smoothing = std::get<double>(v); },
        [](const SegmentSpec& s) -> V { return s.table_smoothing ? V(CaseValue(*s.table_smoothing)) : V(); }},
+      {"table_breaks_deg", Type::number_list, "(cam angles in deg, increasing, of this segment table's acceleration steps)", {}, {},
+       "program.table_breaks_deg inside the segment",
+       [](SegmentSpec& s, const CaseValue& v) { s.table_breaks_deg = std::get<std::vector<double>>(v); },
+       [](const SegmentSpec& s) -> V { return CaseValue(s.table_breaks_deg); }},
       {"work_load_N", Type::number, "N (positive opposes the lift)", {-1e6, 1e6, false, false}, {}, "follower.work_load_N",
        [](SegmentSpec& s, const CaseValue& v) { s.work_load_N = std::get<double>(v); },
        [](const SegmentSpec& s) -> V { return s.work_load_N ? V(CaseValue(*s.work_load_N)) : V(); }},

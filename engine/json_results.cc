@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/case_keys.h"
+#include "reference/input_error.h"
 
 namespace coscad {
 namespace {
@@ -86,6 +87,7 @@ nlohmann::json case_to_json(const Case& c) {
       seg["table_file"] = c.files.segment_tables[i];
     }
     if (s.table_smoothing) seg["table_smoothing"] = *s.table_smoothing;
+    if (!s.table_breaks_deg.empty()) seg["table_breaks_deg"] = s.table_breaks_deg;
     if (s.work_load_N) seg["work_load_N"] = *s.work_load_N;
     segments.push_back(seg);
   }
@@ -123,19 +125,36 @@ nlohmann::json criteria_to_json(const Criteria& c) {
 // What each lift table's fit used and how far it departs from the table.
 nlohmann::json table_fits_to_json(const std::vector<TableFitSummary>& fits) {
   nlohmann::json a = nlohmann::json::array();
+  const auto steps = [](const std::vector<TableStep>& v) {
+    nlohmann::json s = nlohmann::json::array();
+    for (const TableStep& b : v) {
+      s.push_back({{"angle_deg", b.angle_deg},
+                   {"step_m_per_rad2", b.step_m_per_rad2},
+                   {"step_sd_m_per_rad2", b.step_sd_m_per_rad2},
+                   {"source", b.given ? "program.table_breaks_deg" : "found"}});
+    }
+    return s;
+  };
   for (const TableFitSummary& f : fits) {
+    const std::string sm_source =
+        !f.smoothing_default          ? "given"
+        : f.smoothing_per_point == 1.0 ? "default: the number of points"
+                                       : "default: " + format_number(f.smoothing_per_point) + " times the number of points";
     a.push_back({{"file", f.source},
                  {"periodic", f.periodic},
                  {"start_deg", f.start_deg},
                  {"end_deg", f.end_deg},
+                 {"rows", f.rows},
                  {"points", f.points},
                  {"rounding_m", f.rounding_m},
                  {"rounding_source", f.rounding_stated ? "program.table_rounding_m" : "decimals of the table"},
                  {"dy_m", f.dy_m},
                  {"smoothing", f.smoothing},
-                 {"smoothing_source", f.smoothing_default ? "default: the number of points" : "given"},
+                 {"smoothing_source", sm_source},
                  {"max_deviation_m", f.max_deviation_m},
-                 {"rms_deviation_m", f.rms_deviation_m}});
+                 {"rms_deviation_m", f.rms_deviation_m},
+                 {"acceleration_steps", steps(f.breaks)},
+                 {"smoothed_acceleration_steps", steps(f.smoothed_steps)}});
   }
   return a;
 }

@@ -104,21 +104,34 @@ std::vector<double> CamFollowerSystem::initial_state() const {
          params_.camshaft.torsional_stiffness_N_m_per_rad;
   x[dof_] = w;
   const double load = work_load_N(x[0]);
-  if (load != 0.0) {
+  // The follower starts on the program's own state at theta_c(0): its lift
+  // s0 and velocity s0' omega (0 on a dwell at 0 deg; a table's fitted curve
+  // may be off 0 there), so that no false impact starts the run
+  // (docs/model.md section 8).
+  const LiftValues start = program_->at(x[0]);
+  const double s0 = start.s, v0 = start.ds * w;
+  if (load != 0.0 || s0 != 0.0 || v0 != 0.0) {
     const ContactState c = contact_at(x.data());
     const double k_contact = c.y_sq / (c.r2 * c.compliance_m_per_N);  // K_h cos^2(phi)
     const double k_vs = params_.camshaft.transverse_stiffness_N_per_m;
     const double k_f = params_.follower.stiffness_N_per_m;
+    const double k_rs = params_.spring.stiffness_N_per_m;
     const double k_eq = 1.0 / (1.0 / k_vs + 1.0 / k_contact + 1.0 / k_f);
-    const double df = load * k_eq / (k_eq + params_.spring.stiffness_N_per_m);
+    // The spring, compressed by s0 more, adds K_rs s0 to the load.
+    const double df = (load + k_rs * s0) * k_eq / (k_eq + k_rs);
     x[1] = -df / k_vs;
-    x[2] = x[1] - df / k_contact;
+    x[2] = x[1] + s0 - df / k_contact;
     x[3] = x[2] - df / k_f;
+    x[dof_ + 2] = v0;
+    x[dof_ + 3] = v0;
     if (dof_ == 7) {
       const std::array<double, 3> r = spring_chain_static_shape(derived_.chain);  // M1, M2, M3
       x[4] = r[2] * x[3];
       x[5] = r[1] * x[3];
       x[6] = r[0] * x[3];
+      x[dof_ + 4] = r[2] * v0;
+      x[dof_ + 5] = r[1] * v0;
+      x[dof_ + 6] = r[0] * v0;
     }
   }
   return x;

@@ -26,6 +26,18 @@ const char* segment_kind_name(SegmentKind kind) {
 LiftValues table_curve_at(const TableCurve& table, double theta_rad) { return table.at(theta_rad); }
 
 namespace {
+// The given table breaks in [start, end] deg (a fit's own range).
+std::vector<double> breaks_within(const std::vector<double>& deg, double start, double end) {
+  constexpr double kAngleMatchDeg = 1e-6;  // as lift_table.cc's
+  std::vector<double> out;
+  for (double b : deg) {
+    if (b >= start - kAngleMatchDeg && b <= end + kAngleMatchDeg) out.push_back(b);
+  }
+  return out;
+}
+}  // namespace
+
+namespace {
 // Dwells found in a table: the fitted lift stays within this many roundings
 // (a rounded table of a constant reads one value, its fit wanders by less
 // than a rounding), over at least kMinFoundDwellDeg (shorter flats are the
@@ -150,8 +162,9 @@ bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
     const double before = dwell_level_[(i + n - 1) % n], after = dwell_level_[(j + 1) % n];
     std::shared_ptr<const TableCurve> curve;
     try {
+      const std::vector<double> breaks = breaks_within(spec.table_breaks_deg, start, segs[j].end_deg);
       curve = std::make_shared<const TableCurve>(t, false, start, segs[j].end_deg, spec.table_rounding_m,
-                                                 spec.table_smoothing, before, after);
+                                                 spec.table_smoothing, before, after, breaks);
     } catch (const InputError& e) {
       throw InputError("program.segment[" + std::to_string(i + 1) + "]: " + e.what());
     }
@@ -161,6 +174,19 @@ bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
     i = j + 1;
   }
   tables_ = std::move(stretches);
+  // A given break must fall in a stretch: a dwell is held at its level.
+  for (std::size_t b = 0; b < spec.table_breaks_deg.size(); ++b) {
+    const double deg = spec.table_breaks_deg[b];
+    bool inside = false;
+    for (const auto& curve : tables_) {
+      inside |= deg >= curve->summary().start_deg - 1e-6 && deg <= curve->summary().end_deg + 1e-6;
+    }
+    if (!inside) {
+      throw_input_error("program.table_breaks_deg[" + std::to_string(b + 1) + "]",
+                        "a cam angle in a rise or return of the given segments, ends included (a dwell is held at its level)",
+                        format_number(deg) + " deg");
+    }
+  }
   return true;
 }
 
@@ -175,8 +201,14 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     if (!spec.table) {
       throw_input_error("program.table_file", "the path of a lift table CSV for program.motion = table", "none");
     }
+    // Given breaks: the periodic fit takes them all; a fit per stretch takes
+    // those of its stretch (one inside a dwell is refused there).
+    const bool periodic_fit = spec.segments.size() < 2 || (spec.segments.front().kind != SegmentKind::dwell &&
+                                                           spec.segments.back().kind != SegmentKind::dwell);
     tables_.push_back(std::make_shared<const TableCurve>(*spec.table, true, 0.0, 360.0, spec.table_rounding_m,
-                                                         spec.table_smoothing, std::nullopt));
+                                                         spec.table_smoothing, std::nullopt, std::nullopt,
+                                                         periodic_fit ? std::span<const double>(spec.table_breaks_deg)
+                                                                      : std::span<const double>()));
     level_tolerance_ = table_level_tolerance(tables_.front()->summary());
     // A whole-cam table sets every segment's lift: a segment's own motion,
     // travel or table would be ignored, so it is refused.
@@ -227,8 +259,12 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     } else if (motion == "table") {
       if (!s.table) throw_input_error(key + ".table_file", "the path of a lift table CSV for motion = table", "none");
       try {
+        const bool own = !s.table_breaks_deg.empty();
+        const std::vector<double> breaks = own ? s.table_breaks_deg : breaks_within(spec.table_breaks_deg, start_deg, s.end_deg);
         seg.table = std::make_shared<const TableCurve>(*s.table, false, start_deg, s.end_deg, spec.table_rounding_m,
-                                                       s.table_smoothing ? s.table_smoothing : spec.table_smoothing, level);
+                                                       s.table_smoothing ? s.table_smoothing : spec.table_smoothing, level,
+                                                       std::nullopt, breaks,
+                                                       own ? key + ".table_breaks_deg" : "program.table_breaks_deg");
       } catch (const InputError& e) {
         throw InputError(key + ": " + e.what());
       }
@@ -373,6 +409,11 @@ std::vector<double> CamProgram::acceleration_discontinuities() const {
     if (s.law) {
       for (double u : s.law->acceleration_steps()) out.push_back(s.start_rad + u * beta);
     }
+  }
+  // The steps a fitted table honours inside its range (those at its ends are
+  // segment boundaries, compared above).
+  for (const auto& table : tables_) {
+    for (double b : table->break_angles_rad()) out.push_back(b);
   }
   return out;
 }

@@ -42,6 +42,7 @@ struct SegmentSpec {
   // motion "table": its rows (the engine reads the file the case names).
   std::shared_ptr<const LiftTable> table;
   std::optional<double> table_smoothing;  // SM; unset: the program's, else the rows
+  std::vector<double> table_breaks_deg;   // acceleration steps of its table; empty: the program's inside it
   std::optional<double> work_load_N;      // F_w on this segment; unset: the follower's
 };
 
@@ -56,6 +57,7 @@ struct ProgramSpec {
   std::shared_ptr<const LiftTable> table;  // motion "table": the rows (read by the engine)
   std::optional<double> table_smoothing;   // SM; unset: the number of rows
   std::optional<double> table_rounding_m;  // q; unset: read off the decimals
+  std::vector<double> table_breaks_deg;    // given acceleration steps of the table(s), deg
 };
 
 struct Segment {
