@@ -10,7 +10,10 @@
 
 #include "engine/case_file.h"
 #include "engine/case_keys.h"
+#include "engine/lift_table_file.h"
 #include "engine/run.h"
+#include "engine/setup.h"
+#include "reference/cam_follower_system.h"
 #include "reference/cam_program.h"
 #include "reference/input_error.h"
 #include "reference/lift_table.h"
@@ -219,4 +222,136 @@ TEST_CASE("smooth rounded tables find no steps", "[table][breaks]") {
       }
     }
   }
+}
+
+TEST_CASE("the valve cam table finds no steps and keeps its acceleration extremes to 0.2 %", "[table][breaks]") {
+  // The true curve of scripts/make-valve-cam-table as a program of laws.
+  ProgramSpec truth;
+  truth.lift_m = 0.25e-3;
+  truth.segments = {{SegmentKind::dwell, 60.0},
+                    {SegmentKind::rise, 90.0, "cycloidal", 0.25e-3},
+                    {SegmentKind::rise, 180.0, "polynomial_4567", 8.75e-3},
+                    {SegmentKind::fall, 270.0, "polynomial_4567", 8.75e-3},
+                    {SegmentKind::fall, 300.0, "cycloidal", 0.25e-3},
+                    {SegmentKind::dwell, 360.0}};
+  const CamProgram exact(truth);
+  const LiftTable t = read_lift_table_file(std::string(COSCAD_DATA_DIR) + "/cases/valve_cam_0p5deg.csv", "program.table_file");
+  const TableCurve c(t, true, 0.0, 360.0, std::nullopt, std::nullopt, std::nullopt);
+  CHECK(c.summary().breaks.empty());
+  CHECK(c.summary().smoothed_steps.empty());
+  double fit_max = -1e9, fit_min = 1e9, true_max = -1e9, true_min = 1e9;
+  for (int k = 0; k < 36000; ++k) {
+    const double th = 2.0 * kPi * k / 36000;
+    fit_max = std::max(fit_max, c.at(th).d2s), fit_min = std::min(fit_min, c.at(th).d2s);
+    true_max = std::max(true_max, exact.at(th).d2s), true_min = std::min(true_min, exact.at(th).d2s);
+  }
+  constexpr double kExtremeRel = 0.002;  // the bound for the valve cam
+  CHECK(std::abs(fit_max - true_max) <= kExtremeRel * true_max);
+  CHECK(std::abs(fit_min - true_min) <= kExtremeRel * std::abs(true_min));
+}
+
+namespace {
+// The thesis's simple harmonic program (D-R-D-R-D 0-30-150-210-330-360,
+// 25.4 mm), tabulated every step_deg, q = 0: every digit.
+Case simple_harmonic_table(double step_deg, double q) {
+  Case law;
+  apply_assignment(law, "program.motion=simple_harmonic");
+  Case table = law;
+  table.model.program.table = std::make_shared<const LiftTable>(tabulate(CamProgram(law.model.program), step_deg, q));
+  table.model.program.motion = "table";
+  table.program_segments_given = true;
+  return table;
+}
+}  // namespace
+
+TEST_CASE("a simple harmonic table: its end steps are reported, and kept when given", "[table][breaks]") {
+  // Simple harmonic motion starts and ends each stroke with s'' = +-(pi^2/2) h / beta^2.
+  const double beta = 120.0 * kDeg, h = 0.0254;
+  const double end_step = kPi * kPi / 2.0 * h / (beta * beta);
+  for (double q : {1e-6, 0.0}) {
+    CAPTURE(q);
+    const Case table = simple_harmonic_table(0.5, q);
+    const Setup smoothed_setup = resolve(table);
+    const std::vector<TableFitSummary> smoothed_fits = smoothed_setup.program->table_fits();
+    REQUIRE(smoothed_fits.size() == 2);  // the rise and the return, from rest to rest
+    for (const TableFitSummary& f : smoothed_fits) {
+      CHECK(f.breaks.empty());
+      REQUIRE(f.smoothed_steps.size() == 2);  // both ends of the stroke
+      for (const TableStep& s : f.smoothed_steps) {
+        // The rise starts with +step and ends with +step (-h'' to 0); the
+        // return the opposite. One-sided cubics on 8 rows: within 5 sd of the
+        // rounding's noise at 1 um; to their truncation with every digit.
+        INFO("step " << s.step_m_per_rad2 << " sd " << s.step_sd_m_per_rad2 << " law " << end_step);
+        const double tol = q > 0.0 ? 5.0 * s.step_sd_m_per_rad2 : 2e-3 * end_step;
+        CHECK(std::abs(std::abs(s.step_m_per_rad2) - end_step) <= tol);
+      }
+    }
+    // Given at the four dwell ends, the steps are kept: the fitted
+    // acceleration just inside each stroke is the law's.
+    Case kept = table;
+    kept.model.program.table_breaks_deg = {30.0, 150.0, 210.0, 330.0};
+    const Setup s = resolve(kept);
+    const std::vector<TableFitSummary> fits = s.program->table_fits();
+    REQUIRE(fits.size() == 2);
+    for (const TableFitSummary& f : fits) {
+      CHECK(f.breaks.size() == 2);
+      CHECK(f.smoothed_steps.empty());
+    }
+    const CamProgram law([] {
+      Case c;
+      apply_assignment(c, "program.motion=simple_harmonic");
+      return c.model.program;
+    }());
+    for (double deg : {30.5, 149.5, 210.5, 329.5}) {
+      CAPTURE(deg);
+      const double fitted = s.program->at(deg * kDeg).d2s, truth = law.at(deg * kDeg).d2s;
+      // Every digit: to the local cubics' truncation; 1 um: the estimate's noise.
+      const double tol = q > 0.0 ? 0.05 : 2e-3;
+      CHECK(std::abs(fitted - truth) <= tol * end_step);
+    }
+  }
+}
+
+TEST_CASE("given breaks outside the fit or out of order stop the run naming the key", "[table][breaks]") {
+  Case c = simple_harmonic_table(0.5, 1e-6);
+  c.model.program.table_breaks_deg = {30.0, 20.0};
+  CHECK_THROWS_WITH(resolve(c), Catch::Contains("program.table_breaks_deg[2]") && Catch::Contains("20 deg"));
+  c.model.program.table_breaks_deg = {180.0};  // inside the upper dwell
+  CHECK_THROWS_WITH(resolve(c), Catch::Contains("program.table_breaks_deg[1]") && Catch::Contains("dwell"));
+}
+
+TEST_CASE("a table that starts on a rise starts the follower on the fitted curve", "[table][breaks]") {
+  // The arc cam with its angles as in the example (0 deg where the rise
+  // begins), lift scaled to 5 % to suit the basic data's cam: the fitted
+  // curve at theta_c(0), just below 360 deg, is off rest by the fit's
+  // rounding of the step there; the follower starts on it.
+  LiftTable t;
+  t.source = "arc cam from its rise";
+  const int n = 3600;
+  for (int k = 0; k < n; ++k) {
+    t.angle_deg.push_back(360.0 * k / n);
+    t.lift_m.push_back(std::round(0.05 * ArcCam::at(std::fmod(360.0 * k / n + 90.0, 360.0) * kDeg).s * 1e6) * 1e-6);
+    t.line.push_back(k + 2);
+  }
+  t.detected_rounding_m = 1e-6;  // rounded to 1 um: the steps are smoothed, the dwell's end rounded
+  Case c;
+  apply_assignment(c, "program.motion=table");
+  c.model.program.table = std::make_shared<const LiftTable>(t);
+  const Setup s = resolve(c);
+  const CamFollowerSystem& sys = *s.system;
+  const std::vector<double> x = sys.initial_state();
+  const LiftValues start = s.program->at(x[0]);
+  const std::size_t dof = x.size() / 2;
+  const double w = sys.derived().omega_rad_per_s;
+  std::printf("arc cam from its rise, 1 um: s0 = %.3g m, s0' = %.3g m/rad at theta_c(0)\n", start.s, start.ds);
+  REQUIRE(std::abs(start.ds) > 1e-7);  // the case this test is about: off rest at t = 0
+  CHECK(x[dof + 2] == start.ds * w);  // roller and follower move with the cam
+  CHECK(x[dof + 3] == start.ds * w);
+  std::vector<double> dx(x.size());
+  sys.rhs(0.0, x, dx);
+  // No impact: the roller's acceleration at t = 0 is of the order of the
+  // curve's s'' w^2 (an interference of s0 would give K_c s0 / M_r).
+  const double accel_scale = std::abs(start.d2s) * w * w + 1.0;
+  constexpr double kStartAccelShare = 10.0;
+  CHECK(std::abs(dx[dof + 2]) <= kStartAccelShare * accel_scale);
 }
