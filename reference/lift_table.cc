@@ -208,6 +208,7 @@ void TableCurve::fit_steps(std::vector<double>& y, std::span<const double> break
   // Given breaks: in the fit's range, increasing.
   const double lo_deg = periodic ? 0.0 : start_deg, hi_deg = periodic ? 360.0 : end_deg;
   std::vector<double> at;  // radians
+  std::vector<double> at_deg;  // as given (a found step's: from its radians)
   std::vector<bool> given;
   for (std::size_t i = 0; i < breaks_deg.size(); ++i) {
     const double b = breaks_deg[i];
@@ -221,6 +222,7 @@ void TableCurve::fit_steps(std::vector<double>& y, std::span<const double> break
     double r = b * kDegToRad;
     if (!periodic) r = std::clamp(r, x.front(), x.back());
     at.push_back(r);
+    at_deg.push_back(b);
     given.push_back(true);
   }
   const double spacing = (x.back() - x.front()) / static_cast<double>(x.size() - 1);
@@ -240,6 +242,7 @@ void TableCurve::fit_steps(std::vector<double>& y, std::span<const double> break
       // The centroid is off by the smooth curve's share of the spike; the
       // local fit's residual places the step to a small share of the spacing.
       at.push_back(refine_step_angle(x, y, period, c.at_rad, 0.5 * spacing, -inf, inf));
+      at_deg.push_back(at.back() / kDegToRad);
       given.push_back(false);
     } else {
       unhonoured_.push_back(c);
@@ -270,7 +273,7 @@ void TableCurve::fit_steps(std::vector<double>& y, std::span<const double> break
                                         " between each and the next break or the end of the fit",
                         format_number(b / kDegToRad) + " deg");
     }
-    const double deg = b / kDegToRad;
+    const double deg = at_deg[order[k]];
     summary_.breaks.push_back({periodic && deg >= 360.0 ? deg - 360.0 : deg, e.step, e.sd, is_given});
     steps_.push_back({periodic ? StepFunction::periodic(b, kTwoPi) : StepFunction::at_rest(b, x.front(), x.back()), e.step});
     break_rad_.push_back(b);
