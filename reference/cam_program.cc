@@ -410,10 +410,18 @@ std::vector<double> CamProgram::acceleration_discontinuities() const {
       for (double u : s.law->acceleration_steps()) out.push_back(s.start_rad + u * beta);
     }
   }
-  // The steps a fitted table honours inside its range (those at its ends are
-  // segment boundaries, compared above).
+  // The steps a fitted table honours (one at a stretch's end is a segment
+  // boundary, which the comparison above misses: the table reads the
+  // dwell's S'' = 0 at the end itself). One entry per angle.
+  constexpr double kSameAngleRad = 1e-9;
   for (const auto& table : tables_) {
-    for (double b : table->break_angles_rad()) out.push_back(b);
+    for (double b : table->break_angles_rad()) {
+      const bool known = std::any_of(out.begin(), out.end(), [&](double o) {
+        const double d = std::abs(wrap_angle(o) - wrap_angle(b));
+        return std::min(d, 2.0 * std::numbers::pi - d) <= kSameAngleRad;
+      });
+      if (!known) out.push_back(b);
+    }
   }
   return out;
 }

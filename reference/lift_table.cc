@@ -322,9 +322,7 @@ void TableCurve::report_smoothed_steps(const std::vector<double>& x, const std::
 
 std::vector<double> TableCurve::break_angles_rad() const {
   std::vector<double> out;
-  for (std::size_t i = 0; i < break_rad_.size(); ++i) {
-    if (break_side_[i] == 0) out.push_back(break_rad_[i] >= kTwoPi ? break_rad_[i] - kTwoPi : break_rad_[i]);
-  }
+  for (double b : break_rad_) out.push_back(b >= kTwoPi ? b - kTwoPi : b);
   return out;
 }
 

@@ -90,8 +90,8 @@ class TableCurve {
   // The fitted lift at the table's rows (the segment finder reads these).
   const std::vector<double>& knot_angles_deg() const { return knot_deg_; }
   std::vector<double> fitted_at_knots() const;
-  // The honoured steps' angles (radians) inside the fit's range, where S''
-  // jumps (a rest-to-rest fit's end steps are its segments' boundaries).
+  // The honoured steps' angles (radians), where S'' jumps; a rest-to-rest
+  // fit's end steps too (S'' at the end itself reads the dwell's 0).
   std::vector<double> break_angles_rad() const;
 
  private:

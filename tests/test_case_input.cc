@@ -70,7 +70,7 @@ const std::vector<BadSet> kBadAssignments = {
     {"program.segment.9.kind=rise", "--set: program.segment: expected segment numbers 1..6, got 9"},
     {"program.segment.2.colour=red",
      "--set: program.segment[2].colour: expected a segment field: kind, end_deg, motion, lift_m, "
-     "polynomial_coefficients, table_file, table_smoothing, work_load_N, got an unknown field"},
+     "polynomial_coefficients, table_file, table_smoothing, table_breaks_deg, work_load_N, got an unknown field"},
     {"program.polynomial_coefficients=0,1,x",
      "--set: program.polynomial_coefficients: expected an array of finite numbers (c0, c1, ... of s(u) = "
      "sum c_k u^k), got the text '0,1,x'"},

@@ -297,6 +297,11 @@ TEST_CASE("a simple harmonic table: its end steps are reported, and kept when gi
       CHECK(f.breaks.size() == 2);
       CHECK(f.smoothed_steps.empty());
     }
+    // The kept steps restart the solvers: each is an acceleration discontinuity.
+    const std::vector<double> d = s.program->acceleration_discontinuities();
+    for (double deg : {30.0, 150.0, 210.0, 330.0}) {
+      CHECK(std::count_if(d.begin(), d.end(), [&](double r) { return std::abs(r - deg * kDeg) <= 1e-9; }) == 1);
+    }
     const CamProgram law([] {
       Case c;
       apply_assignment(c, "program.motion=simple_harmonic");
