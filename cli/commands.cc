@@ -88,6 +88,28 @@ std::string flight_text(const SimulationResult& r, std::size_t index) {
                          f.landing_force_max_N, f.landing_force_max_cam_angle_deg);
 }
 
+// Theory's SVAJ per segment, one line per quantity: the signed largest and
+// smallest value, each with its cam angle.
+void print_segment_extrema(const nlohmann::json& segments) {
+  fmt::print("segments: signed extrema (value at cam angle, deg)\n");
+  for (const nlohmann::json& g : segments) {
+    const std::string where = fmt::format("{:>2} {:<6} {:>7.2f} - {:>6.2f} deg", g["index"].get<std::size_t>(),
+                                          g["kind"].get<std::string>(), g["start_deg"].get<double>(),
+                                          g["end_deg"].get<double>());
+    const char* quantities[][2] = {{"lift_m", "lift_cam_angle_deg"},
+                                   {"velocity_m_per_s", "velocity_cam_angle_deg"},
+                                   {"acceleration_m_per_s2", "acceleration_cam_angle_deg"},
+                                   {"jerk_m_per_s3", "jerk_cam_angle_deg"}};
+    for (std::size_t q = 0; q < 4; ++q) {
+      const nlohmann::json& v = g[quantities[q][0]];
+      const nlohmann::json& at = g[quantities[q][1]];
+      fmt::print("{:<30} {:<22} max {:>12.6g} at {:>7.2f}   min {:>12.6g} at {:>7.2f}\n", q == 0 ? where : "",
+                 quantities[q][0], v["max"].get<double>(), at["max"].get<double>(), v["min"].get<double>(),
+                 at["min"].get<double>());
+    }
+  }
+}
+
 }  // namespace
 
 int run_plot(const PlotCliOptions& o) {
@@ -120,7 +142,12 @@ int run_theory(const CommonOptions& o) {
   const nlohmann::json j = theory_to_json(r);
   if (!o.json.empty()) write_output(o.json, j.dump(2) + "\n");
   print_program_reports(r.table_fits, r.program_warnings, o.json != "-");
-  if (o.json != "-") print_summary(j);
+  if (o.json != "-") {
+    nlohmann::json summary = j;
+    summary.erase("segments");
+    print_summary(summary);
+    print_segment_extrema(j["segments"]);
+  }
   return 0;
 }
 

@@ -141,6 +141,10 @@ const std::vector<KeyDef>& registry() {
                        [](Case& c) -> double& { return c.model.cam.contact_eta_m2_per_N; }));
     k.push_back(number("cam.contact_radius_cap_m", "m", positive(1e6), "large R2 of (4.9)",
                        [](Case& c) -> double& { return c.model.cam.contact_radius_cap_m; }));
+    k.push_back(optional_number("cam.contact_allowable_stress_Pa",
+                                "Pa (a warning where the Hertz contact stress exceeds it)", positive(1e12), "",
+                                [](Case& c) -> std::optional<double>& { return c.model.cam.contact_allowable_stress_Pa; },
+                                "none: no check"));
     k.push_back(number("camshaft.mass_kg", "kg", positive(1e4), "M_cs",
                        [](Case& c) -> double& { return c.model.camshaft.mass_kg; }));
     k.push_back(number("camshaft.inertia_kg_m2", "kg m^2", positive(1e3), "I_cs",

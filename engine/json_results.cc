@@ -1,6 +1,7 @@
 #include "engine/json_results.h"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include <nlohmann/json.hpp>
@@ -23,6 +24,39 @@ nlohmann::json value_to_json(const CaseValue& v) {
 template <class T>
 void put(nlohmann::json& j, const char* name, const std::optional<T>& v) {
   if (v) j[name] = *v;
+}
+
+// A value with its cam angle: the value under `name` in `value`, the angle
+// under the same name in `angle` (the NAME_UNIT / NAME_cam_angle_deg pairs).
+void put_at(nlohmann::json& value, nlohmann::json& angle, const char* name, const std::optional<AtAngle>& a) {
+  if (a) value[name] = a->value, angle[name] = a->cam_angle_deg;
+}
+
+// The pair NAME_UNIT {..} and NAME_cam_angle_deg {..} into j, if not empty.
+void put_pair(nlohmann::json& j, const std::string& value_name, const std::string& angle_name,
+              nlohmann::json value, nlohmann::json angle) {
+  if (value.empty()) return;
+  j[value_name] = std::move(value);
+  j[angle_name] = std::move(angle);
+}
+
+// SVAJ of one segment (theory's `segments`).
+nlohmann::json segment_extrema_to_json(const SegmentExtrema& e) {
+  nlohmann::json j{{"index", e.index + 1},
+                   {"kind", segment_kind_name(e.kind)},
+                   {"start_deg", e.start_deg},
+                   {"end_deg", e.end_deg}};
+  const std::pair<const char*, const SignedExtrema*> quantities[] = {{"lift", &e.lift_m},
+                                                                     {"velocity", &e.velocity_m_per_s},
+                                                                     {"acceleration", &e.acceleration_m_per_s2},
+                                                                     {"jerk", &e.jerk_m_per_s3}};
+  const char* units[] = {"_m", "_m_per_s", "_m_per_s2", "_m_per_s3"};
+  for (std::size_t q = 0; q < 4; ++q) {
+    const auto& [name, x] = quantities[q];
+    j[std::string(name) + units[q]] = {{"max", x->max.value}, {"min", x->min.value}};
+    j[std::string(name) + "_cam_angle_deg"] = {{"max", x->max.cam_angle_deg}, {"min", x->min.cam_angle_deg}};
+  }
+  return j;
 }
 
 // The flights (engine/flights.h), one object each; a flight without a
@@ -106,7 +140,18 @@ nlohmann::json criteria_to_json(const Criteria& c) {
   put(force, "upper_dwell_max", c.contact_force_upper_dwell_max_N);
   put(force, "return_max", c.contact_force_return_max_N);
   put(force, "return_min", c.contact_force_return_min_N);
+  // Over the whole cycle, with their cam angles (docs/model.md section 12).
+  nlohmann::json force_at = nlohmann::json::object();
+  put_at(force, force_at, "max", c.contact_force_max_N);
+  put_at(force, force_at, "min", c.contact_force_min_N);
   if (!force.empty()) j["contact_force_N"] = force;
+  if (!force_at.empty()) j["contact_force_cam_angle_deg"] = force_at;
+  nlohmann::json stress = nlohmann::json::object(), stress_at = nlohmann::json::object();
+  put_at(stress, stress_at, "max", c.contact_stress_max_Pa);
+  put_pair(j, "contact_stress_Pa", "contact_stress_cam_angle_deg", stress, stress_at);
+  nlohmann::json margin = nlohmann::json::object(), margin_at = nlohmann::json::object();
+  put_at(margin, margin_at, "min", c.spring_margin_min);
+  put_pair(j, "spring_margin", "spring_margin_cam_angle_deg", margin, margin_at);
   nlohmann::json torque = nlohmann::json::object();
   put(torque, "rise_max", c.cam_torque_rise_max_N_m);
   put(torque, "return_min", c.cam_torque_return_min_N_m);
@@ -211,6 +256,7 @@ nlohmann::json theory_to_json(const TheoryResult& r) {
   j["acceleration_max_m_per_s2"] = r.maxima.acceleration_m_per_s2;
   j["pressure_angle_max_deg"] = r.maxima.pressure_angle_deg;
   j["cam_torque_max_N_m"] = r.maxima.cam_torque_N_m;
+  j["jerk_max_m_per_s3"] = r.maxima.jerk_m_per_s3;
   j["cam_mass_kg"] = r.derived.cam.mass_kg;
   j["cam_inertia_kg_m2"] = r.derived.cam.inertia_kg_m2;
   j["contact_stiffness_base_N_per_m"] = r.derived.contact_stiffness_base_N_per_m;
@@ -228,9 +274,6 @@ nlohmann::json theory_to_json(const TheoryResult& r) {
   // stroke, radii of curvature, undercut; each with the cam angle.
   const CamGeometryReport& g = r.geometry.report;
   nlohmann::json pa{{"base_circle", g.base_circle_pressure_deg}}, pa_at = nlohmann::json::object();
-  auto put_at = [](nlohmann::json& value, nlohmann::json& angle, const char* name, const std::optional<AtAngle>& a) {
-    if (a) value[name] = a->value, angle[name] = a->cam_angle_deg;
-  };
   put_at(pa, pa_at, "rise_max", g.rise_pressure_max_deg);
   put_at(pa, pa_at, "return_min", g.return_pressure_min_deg);
   j["pressure_angle_deg"] = pa;
@@ -245,6 +288,20 @@ nlohmann::json theory_to_json(const TheoryResult& r) {
   if (g.surface_doubles_back_deg) j["surface_doubles_back_cam_angle_deg"] = *g.surface_doubles_back_deg;
   j["geometry_lift"] = r.geometry.machined ? "machined" : "ideal";
   j["warnings"] = r.geometry.warnings;
+  // The designer's numbers (docs/model.md sections 12.2, 12.3, 13.3): the
+  // rigid follower's contact stress and spring margin, SVAJ per segment.
+  nlohmann::json stress{{"preload", r.rigid.contact_stress_preload_Pa}}, stress_at = nlohmann::json::object();
+  if (r.rigid.contact_stress_max_Pa && std::isfinite(r.rigid.contact_stress_max_Pa->value)) {
+    put_at(stress, stress_at, "max", r.rigid.contact_stress_max_Pa);
+  }
+  j["contact_stress_Pa"] = stress;
+  j["contact_stress_cam_angle_deg"] = stress_at;
+  nlohmann::json margin = nlohmann::json::object(), margin_at = nlohmann::json::object();
+  put_at(margin, margin_at, "min", r.rigid.spring_margin_min);
+  put_pair(j, "spring_margin", "spring_margin_cam_angle_deg", margin, margin_at);
+  nlohmann::json segments = nlohmann::json::array();
+  for (const SegmentExtrema& e : r.segments) segments.push_back(segment_extrema_to_json(e));
+  j["segments"] = segments;
   return j;
 }
 

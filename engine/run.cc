@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "engine/case_keys.h"
@@ -197,6 +198,8 @@ SimulationResult simulate(const Setup& setup) {
   }
   r.criteria = compute_criteria(r.cycle, system.program(), omega);
   r.criteria.max_rate_of_deviation_mm_per_deg = excitation.max_rate_of_deviation_mm_per_deg;
+  const std::string stress = contact_stress_warning(c, r.criteria.contact_stress_max_Pa, "contact stress");
+  if (!stress.empty()) r.warnings.push_back(stress);
   r.flights = find_flights(r);
   r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
@@ -229,6 +232,10 @@ TheoryResult theory(const Setup& s) {
     geometry.warnings.insert(geometry.warnings.begin(),
                              undercut_message(make_cam_geometry(s.resolved.model.cam), geometry.report));
   }
+  const RigidFollowerMargins rigid = rigid_follower_margins(system);
+  const std::string stress =
+      contact_stress_warning(s.resolved, rigid.contact_stress_max_Pa, "rigid-follower contact stress");
+  if (!stress.empty()) geometry.warnings.push_back(stress);
   return {s.resolved,
           system.derived(),
           theoretical_maxima(system),
@@ -238,7 +245,18 @@ TheoryResult theory(const Setup& s) {
           spring_chain_closed_form_modes(s.resolved.model.spring),
           s.program->table_fits(),
           s.program->warnings(),
-          geometry};
+          geometry,
+          segment_extrema(system),
+          rigid};
+}
+
+std::string contact_stress_warning(const Case& c, const std::optional<AtAngle>& stress, const std::string& whose) {
+  const std::optional<double>& allowable = c.model.cam.contact_allowable_stress_Pa;
+  if (!allowable || !stress || !(stress->value > *allowable)) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.4g Pa at cam angle %.2f deg", stress->value, stress->cam_angle_deg);
+  return whose + " " + text + " exceeds cam.contact_allowable_stress_Pa = " + format_number(*allowable) +
+         " Pa (Hertz line contact, docs/model.md section 12.2)";
 }
 
 }  // namespace coscad

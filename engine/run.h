@@ -75,10 +75,18 @@ struct TheoryResult {
   std::array<double, 3> spring_modes_closed_form;    // A.12
   std::vector<TableFitSummary> table_fits;
   std::vector<std::string> program_warnings;
-  CamGeometryCheck geometry;
+  CamGeometryCheck geometry;  // its warnings also carry the allowable-stress one (contact_stress_warning)
+  std::vector<SegmentExtrema> segments;  // SVAJ per segment of the ideal program
+  RigidFollowerMargins rigid;            // the rigid follower's contact stress and spring margin
 };
 
 TheoryResult theory(const Setup& s);
+
+// The warning for a contact stress over cam.contact_allowable_stress_Pa
+// (docs/model.md section 12.2), naming the stress, its cam angle and the
+// allowable; empty text without an allowable or below it. `whose` says
+// which stress it is ("contact stress", "rigid-follower contact stress").
+std::string contact_stress_warning(const Case& c, const std::optional<AtAngle>& stress, const std::string& whose);
 TheoryResult theory_case(const Case& c);  // theory(resolve(c))
 
 }  // namespace coscad

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -37,6 +38,14 @@ TraceColumns trace_columns(const SimulationResult& r) {
   // drive_angle_deg repeats cam_angle_deg (kept for existing readers) under
   // a name that says which angle it is.
   t.names.push_back("drive_angle_deg");
+  // The designer's numbers (docs/model.md sections 11.3, 12.2, 12.3),
+  // appended after the columns readers already know.
+  static const char* designer[] = {"theoretical_lift_m",      "theoretical_velocity_m_per_s",
+                                   "theoretical_jerk_m_per_s3", "contact_stress_Pa",
+                                   "spring_force_N",          "spring_required_force_N",
+                                   TraceColumns::spring_margin_name};
+  const std::size_t first_designer = t.names.size();
+  for (const char* name : designer) t.names.push_back(name);
   const std::size_t rows = r.cycle.size();
   t.rows = rows;
   t.values = std::make_unique_for_overwrite<double[]>(t.names.size() * rows);
@@ -87,7 +96,16 @@ TraceColumns trace_columns(const SimulationResult& r) {
     t.segment_codes[k] = code;
     const double* state = r.states.data() + k * n;
     for (std::size_t i = 0; i < n; ++i) v[(fixed + i) * rows + k] = state[i];
-    v[(t.names.size() - 1) * rows + k] = drive_deg;
+    v[(first_designer - 1) * rows + k] = drive_deg;
+    // S / Q where Q > 0; NaN (an empty CSV cell) where there is nothing to hold.
+    const double more[] = {s.ideal_lift_m,
+                           s.theoretical_velocity_m_per_s,
+                           s.theoretical_jerk_m_per_s3,
+                           s.contact_stress_Pa,
+                           s.spring_force_N,
+                           s.spring_required_force_N,
+                           s.spring_margin().value_or(std::numeric_limits<double>::quiet_NaN())};
+    for (std::size_t c = 0; c < sizeof more / sizeof more[0]; ++c) v[(first_designer + c) * rows + k] = more[c];
   }
   return t;
 }
@@ -97,11 +115,12 @@ std::string trace_csv(const SimulationResult& r) {
   std::ostringstream out;
   for (std::size_t c = 0; c < t.names.size(); ++c) out << (c ? "," : "") << t.names[c];
   out << '\n';
+  const std::size_t margin = t.names.size() - 1;  // spring_margin, empty where undefined
   for (std::size_t k = 0; k < t.rows; ++k) {
     for (std::size_t c = 0; c < t.names.size(); ++c) {
       if (c) out << ',';
       if (c == TraceColumns::segment_column) out << t.segment_kinds[t.segment_codes[k]];
-      else out << format_number(t.column(c)[k]);
+      else if (c != margin || !std::isnan(t.column(c)[k])) out << format_number(t.column(c)[k]);
     }
     out << '\n';
   }

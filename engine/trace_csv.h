@@ -1,6 +1,8 @@
 // The reported cycle as CSV (coscad simulate --csv): one row per output
 // grid point with cam angle, theoretical and actual follower acceleration,
-// contact force, pressure angle, cam torque, cam speed, and every state.
+// contact force, pressure angle, cam torque, cam speed, and every state;
+// then the theoretical lift, velocity and jerk, the contact stress and the
+// spring margin's forces and ratio (docs/model.md section 11.3).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +22,8 @@ namespace coscad {
 // segment_kinds, the kind names in the order they first occur.
 struct TraceColumns {
   static constexpr std::size_t segment_column = 3;
+  // The last column: S / Q, NaN (an empty cell in the CSV) where Q <= 0.
+  static constexpr const char* spring_margin_name = "spring_margin";
   std::vector<std::string> names;
   std::size_t rows = 0;
   std::unique_ptr<double[]> values;  // names.size() x rows, column-major

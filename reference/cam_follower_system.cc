@@ -163,6 +163,17 @@ SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) cons
   s.cam_torque_N_m = f.torque_N_m;
   s.contact_stiffness_N_per_m = contact.stiffness_N_per_m();
   s.friction_force_N = f.friction_N;
+  s.theoretical_velocity_m_per_s = ideal.ds * w;
+  s.theoretical_jerk_m_per_s3 = ideal.d3s * (w * w * w);
+  s.contact_stress_Pa =
+      hertz_contact_stress_Pa(derived_.contact, s.contact_force_N, profile_curvature_radius(derived_.geometry, contact.lift));
+  // The spring margin's forces (docs/model.md section 12.3): S, the spring's
+  // whole force on the follower, and Q, the force the follower needs to
+  // follow the cam, -(M_r y2'' + M_f y3'' + F_w). The equations give
+  // S - Q = F_v - F_cb.
+  s.spring_force_N = derived_.preload_N + f.spring_N;
+  s.spring_required_force_N = -(params_.follower.roller_mass_kg * dx[dof_ + 2] +
+                                derived_.follower_mass_kg * dx[dof_ + 3] + work_load_N(theta));
   return s;
 }
 
@@ -342,6 +353,7 @@ void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
   out.friction_N = friction;
   out.torque_N_m = torque;
   out.follower_accel_m_per_s2 = y3_acc;
+  out.spring_N = spring_on_follower;
 }
 
 }  // namespace coscad

@@ -35,6 +35,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -78,6 +79,18 @@ struct SystemSample {
   double friction_force_N;          // F_cb, signed (positive opposes upward motion)
   double lift_m;                    // machined lift s(theta_c)
   double ideal_lift_m;              // ideal program lift at theta_c
+  // The designer's numbers (docs/model.md sections 11.3, 12.2, 12.3):
+  double theoretical_velocity_m_per_s;  // s'_ideal(theta_c) w
+  double theoretical_jerk_m_per_s3;     // s'''_ideal(theta_c) w^3
+  double contact_stress_Pa;             // Hertz p_max under F_c (contact.h)
+  double spring_force_N;                // S = F_p + the spring's force on the follower
+  double spring_required_force_N;       // Q = -(inertia + F_w): the S at which F_v = 0
+  // S / Q, the spring margin; empty where Q <= 0 (the follower's inertia
+  // and load press it onto the cam: nothing for the spring to hold).
+  std::optional<double> spring_margin() const {
+    if (spring_required_force_N > 0.0) return spring_force_N / spring_required_force_N;
+    return std::nullopt;
+  }
 };
 
 class CamFollowerSystem {
@@ -203,6 +216,7 @@ class CamFollowerSystem {
     double friction_N;               // F_cb, signed
     double torque_N_m;               // T_c
     double follower_accel_m_per_s2;  // y3''
+    double spring_N;                 // F_spring, the spring's force on the follower less F_p
   };
   // The equations at (t, x): dx/dt into dxdt, the contact they used into
   // `contact` and the forces into `forces`.

@@ -74,6 +74,19 @@ inline double ContactStiffness::compliance_at_pitch_radius(double rho_p) const {
   return 1.0 / (*this)(r2);
 }
 
+// Hertz line contact of the roller on the cam (docs/model.md section 12.2):
+// the largest pressure of the band the normal force F_c presses flat,
+//   p_max = sqrt(F_c / (2 eta pi l R)),   1/R = 1/R1 + 1/R2,
+// the eta and l of (4.8), R2 = `cam_radius_m` signed (negative where
+// concave, infinite on a flat: R = R1) and not capped (the cap stands in for
+// R2 only in the logarithms of (4.9)). It is 2 F_c / (pi b l) with the
+// half-width b of (4.8) under F_c instead of the unit load, taken with
+// sqrt(4/pi) exact (not (4.8)'s printed 1.13). [Pa]; 0 for F_c <= 0 (no
+// contact); infinite where 1/R <= 0 (a concave profile as tight as the
+// roller or tighter, or an undercut convex one: no line contact, a cam that
+// cannot be cut).
+double hertz_contact_stress_Pa(const ContactSpec& spec, double normal_force_N, double cam_radius_m);
+
 // Return-spring preload (4.6, 4.7): K_eq is K_f, K_h and K_vs in series and
 // F_p = K_eq K_rs delta_rs / (K_eq + K_rs) [N].
 double preload(double follower_stiffness_N_per_m, double contact_stiffness_N_per_m,

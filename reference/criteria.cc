@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace coscad {
 namespace {
@@ -21,6 +22,15 @@ struct SegmentKindStats {
   std::optional<bool> jump;
 };
 
+// Running extremum that keeps the cam angle of its first sample.
+struct ExtremumAt {
+  std::optional<AtAngle> lo, hi;
+  void add(double x, double cam_angle_deg) {
+    if (!lo || x < lo->value) lo = AtAngle{x, cam_angle_deg};
+    if (!hi || x > hi->value) hi = AtAngle{x, cam_angle_deg};
+  }
+};
+
 std::optional<double> peak_deviation(const SegmentKindStats& s) {
   if (!s.actual.hi) return std::nullopt;
   return std::max(std::abs(*s.actual.hi - *s.theoretical.hi),
@@ -35,7 +45,12 @@ Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram&
   SegmentKindStats rise, fall;
   Extremum upper_dwell;
   double sum_sq = 0.0, speed_dev = 0.0;
+  ExtremumAt force, stress, margin;
   for (const SystemSample& s : cycle) {
+    const double angle_deg = wrap_angle(s.cam_angle_rad) * (180.0 / std::numbers::pi);
+    force.add(s.contact_force_N, angle_deg);
+    stress.add(s.contact_stress_Pa, angle_deg);
+    if (const std::optional<double> m = s.spring_margin()) margin.add(*m, angle_deg);
     const double dev = s.follower_accel_m_per_s2 - s.theoretical_accel_m_per_s2;
     sum_sq += dev * dev;
     speed_dev = std::max(speed_dev, std::abs(s.cam_speed_rad_per_s - omega));
@@ -65,6 +80,10 @@ Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram&
   c.cam_torque_return_min_N_m = fall.torque.lo;
   c.jump_rise = rise.jump;
   c.jump_return = fall.jump;
+  c.contact_force_max_N = force.hi;
+  c.contact_force_min_N = force.lo;
+  c.contact_stress_max_Pa = stress.hi;
+  c.spring_margin_min = margin.lo;
   return c;
 }
 

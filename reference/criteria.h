@@ -15,12 +15,21 @@
 // - speed_variation_pct: max |theta_c' - w| / w, in percent.
 // - jump (rise, return): any sample with F_v = 0 in a segment of that kind.
 // A criterion with no sample to apply to (no such segment) is empty.
+//
+// Beside the thesis's criteria, over every sample of the cycle whatever its
+// segment (docs/model.md sections 12, 12.2, 12.3), each with the cam angle
+// theta_c (reduced to [0, 360) deg) of its sample, the first where several
+// samples share the extremum:
+// - contact_force max, min: the largest and smallest F_c;
+// - contact_stress max: the largest Hertz pressure p_max;
+// - spring_margin min: the smallest S / Q over the samples with Q > 0.
 #pragma once
 
 #include <optional>
 #include <span>
 
 #include "reference/cam_follower_system.h"
+#include "reference/cam_geometry.h"  // AtAngle
 
 namespace coscad {
 
@@ -41,6 +50,12 @@ struct Criteria {
   // Of the lift-error function, when there is one (lift_error.h); set by
   // the caller, not from the samples.
   std::optional<double> max_rate_of_deviation_mm_per_deg;
+  // Whole-cycle extrema with their cam angles (empty for an empty cycle,
+  // the margin also where no sample has Q > 0).
+  std::optional<AtAngle> contact_force_max_N;
+  std::optional<AtAngle> contact_force_min_N;
+  std::optional<AtAngle> contact_stress_max_Pa;
+  std::optional<AtAngle> spring_margin_min;
 };
 
 Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram& program,

@@ -7,6 +7,7 @@
 // everything else from it once, so one parameter set can run on many threads.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +33,10 @@ struct CamParameters {
   // radius used there. Not from the thesis: 1 m, a few times the largest
   // convex radius of the seven thesis cams, so that they never reach it.
   double contact_radius_cap_m = 1.0;
+  // The allowable Hertz contact stress (docs/model.md section 12.2): a
+  // warning where the contact stress exceeds it, not a limit of the model;
+  // unset: no check.
+  std::optional<double> contact_allowable_stress_Pa;
 };
 
 struct CamshaftParameters {
