@@ -82,9 +82,8 @@ inline double ContactStiffness::compliance_at_pitch_radius(double rho_p) const {
 // R2 only in the logarithms of (4.9)). It is 2 F_c / (pi b l) with the
 // half-width b of (4.8) under F_c instead of the unit load, taken with
 // sqrt(4/pi) exact (not (4.8)'s printed 1.13). [Pa]; 0 for F_c <= 0 (no
-// contact); infinite where 1/R <= 0 (a concave profile as tight as the
-// roller or tighter, or an undercut convex one: no line contact, a cam that
-// cannot be cut).
+// contact); infinite where 1/R <= 0 (R2 in [-R1, 0): an undercut, no line
+// contact, a cam that cannot be cut).
 double hertz_contact_stress_Pa(const ContactSpec& spec, double normal_force_N, double cam_radius_m);
 
 // Return-spring preload (4.6, 4.7): K_eq is K_f, K_h and K_vs in series and

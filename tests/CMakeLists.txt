@@ -42,6 +42,7 @@ target_link_libraries(test_benchmark_kit PRIVATE tomlplusplus::tomlplusplus)
 coscad_add_test(test_flights test_flights.cc)
 coscad_add_test(test_cam_geometry test_cam_geometry.cc)
 coscad_add_test(test_setup test_setup.cc)
+coscad_add_test(test_designer_numbers test_designer_numbers.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.

@@ -50,6 +50,20 @@ foreach(col cam_angle_deg theoretical_accel_m_per_s2 follower_accel_m_per_s2 con
     message(FATAL_ERROR "trace.csv lacks column ${col}")
   endif()
 endforeach()
+# The designer's columns come last, in this order (README, Outputs).
+string(FIND "${header}" ",drive_angle_deg,theoretical_lift_m,theoretical_velocity_m_per_s,theoretical_jerk_m_per_s3,contact_stress_Pa,spring_force_N,spring_required_force_N,spring_margin" pos)
+if(pos EQUAL -1 OR NOT header MATCHES "spring_margin$")
+  message(FATAL_ERROR "trace.csv does not end with drive_angle_deg and the designer's columns: ${header}")
+endif()
+# Whole-cycle extremes with their angles, the contact stress and the spring margin.
+foreach(path "contact_force_N;max" "contact_force_N;min" "contact_force_cam_angle_deg;max"
+             "contact_force_cam_angle_deg;min" "contact_stress_Pa;max" "contact_stress_cam_angle_deg;max"
+             "spring_margin;min" "spring_margin_cam_angle_deg;min")
+  string(JSON v ERROR_VARIABLE e GET "${ca}" ${path})
+  if(e)
+    message(FATAL_ERROR "criteria.${path} missing: ${e}")
+  endif()
+endforeach()
 # A sweep: one point per value, in order, with simulate's criteria.
 execute_process(COMMAND "${COSCAD}" sweep speed_rpm=1500,2200 --json "${WORK}/sweep.json" RESULT_VARIABLE rc OUTPUT_QUIET)
 if(NOT rc EQUAL 0)

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "reference/cam_follower_system.h"
 #include "reference/contact.h"
@@ -101,4 +102,36 @@ TEST_CASE("three-mass spring chain (A.3) and its damping split (4.14)", "[spring
   damping_compliance = 0.0;
   for (double d : u.damping_N_s_per_m) damping_compliance += 1.0 / d;
   CHECK(1.0 / damping_compliance == Approx(u.total_damping_N_s_per_m).epsilon(kExactFractionsRtol));
+}
+
+TEST_CASE("Hertz contact stress: the line-contact closed form, its limits and its scaling", "[contact]") {
+  // docs/model.md section 12.2: p = sqrt(F / (2 eta pi l R)), 1/R = 1/R_r + 1/R_c.
+  // On the base circle under the preload, worked by hand: R = 0.0381 *
+  // 0.009525 / 0.047625 = 0.00762 m, 2 eta pi l R = 2 * 4.4e-12 * pi *
+  // 0.00635 * 0.00762 = 1.33771e-15 m^2/N, p = sqrt(266.618 / 1.33771e-15)
+  // = 4.46441e8 Pa (6 figures).
+  constexpr double kHandRtol = 5e-6;
+  CHECK(hertz_contact_stress_Pa(kThesisContact, 266.618, 0.0381) == Approx(4.46441e8).epsilon(kHandRtol));
+  // The same as 2 F / (pi b l) with the half-width b = sqrt(4 F 2 eta R / (pi l)).
+  constexpr double kRoundingRtol = 1e-14;
+  const double r = 1.0 / (1.0 / 0.009525 + 1.0 / 0.05);
+  const double b = std::sqrt(4.0 * 500.0 * 2.0 * 4.40e-12 * r / (std::numbers::pi * 0.00635));
+  CHECK(hertz_contact_stress_Pa(kThesisContact, 500.0, 0.05) ==
+        Approx(2.0 * 500.0 / (std::numbers::pi * b * 0.00635)).epsilon(kRoundingRtol));
+  // It grows as sqrt(F); a flat (infinite R_c) leaves the roller alone;
+  // a concave profile spreads the contact (R > R_r), a convex one narrows
+  // it, less the flatter it is; no force, no stress;
+  // the cap of (4.9) plays no part (a radius beyond it is not clamped).
+  const double p1 = hertz_contact_stress_Pa(kThesisContact, 100.0, 0.0381);
+  CHECK(hertz_contact_stress_Pa(kThesisContact, 400.0, 0.0381) == Approx(2.0 * p1).epsilon(kRoundingRtol));
+  const double flat = hertz_contact_stress_Pa(kThesisContact, 100.0, std::numeric_limits<double>::infinity());
+  CHECK(flat == Approx(std::sqrt(100.0 / (2.0 * 4.40e-12 * std::numbers::pi * 0.00635 * 0.009525)))
+                    .epsilon(kRoundingRtol));
+  CHECK(hertz_contact_stress_Pa(kThesisContact, 100.0, -0.05) < flat);
+  CHECK(hertz_contact_stress_Pa(kThesisContact, 100.0, 5.0) > flat);  // convex: R < R_r
+  CHECK(hertz_contact_stress_Pa(kThesisContact, 100.0, 5.0) > hertz_contact_stress_Pa(kThesisContact, 100.0, 50.0));
+  CHECK(hertz_contact_stress_Pa(kThesisContact, 0.0, 0.0381) == 0.0);
+  CHECK(hertz_contact_stress_Pa(kThesisContact, -5.0, 0.0381) == 0.0);
+  // A concave profile tighter than the roller: no line contact.
+  CHECK(std::isinf(hertz_contact_stress_Pa(kThesisContact, 100.0, -0.005)));
 }

@@ -72,7 +72,9 @@ def assert_trace_is_the_csv(r, csv_path):
         if name == "segment":
             assert column.dtype.kind == "U" and list(column) == [row[i] for row in body]
         else:
-            assert column.dtype == np.float64 and np.array_equal(column, np.array([float(row[i]) for row in body])), name
+            # An empty cell (spring_margin where nothing is to be held) is NaN in the trace.
+            want = np.array([float(row[i]) if row[i] else np.nan for row in body])
+            assert column.dtype == np.float64 and np.array_equal(column, want, equal_nan=True), name
 
 
 def test_trace_of_other_programs_and_the_kinematic_analysis():
