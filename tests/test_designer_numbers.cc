@@ -153,7 +153,7 @@ TEST_CASE("contact stress is the Hertz line-contact closed form, sample by sampl
 TEST_CASE("theory and simulate give the theoretical velocity and jerk of the sample's angle", "[designer]") {
   const SimulationResult r = simulate_case(with({}));
   const double w = r.derived.omega_rad_per_s;
-  constexpr double kRoundingRtol = 1e-9;
+  constexpr double kRoundingRtol = 1e-9;  // the law at theta_c typed independently, scaled by w^k
   constexpr double kVelocityAtol = 1e-12;  // m/s: rounding near a zero of the velocity
   constexpr double kJerkAtol = 1e-6;       // m/s^3: rounding near a zero of the jerk (peak 4.2e5)
   for (const SystemSample& s : r.cycle) {
@@ -234,7 +234,9 @@ TEST_CASE("the spring margin's forces satisfy the equations of motion", "[design
       // 2600 rpm jumps with and without surge; 1500 does not.
       CHECK(flew == (std::string(speed) == "speed_rpm=2600"));
       REQUIRE(r.criteria.spring_margin_min);
-      if (flew) CHECK(r.criteria.spring_margin_min->value == Approx(1.0).margin(1e-9));
+      // A flight's margin is 1 to the balance's rounding over Q (~1e2 N).
+      constexpr double kFlightMarginAtol = 1e-9;
+      if (flew) CHECK(r.criteria.spring_margin_min->value == Approx(1.0).margin(kFlightMarginAtol));
       else CHECK(r.criteria.spring_margin_min->value > 1.0);
     }
   }
@@ -258,6 +260,7 @@ TEST_CASE("the rigid follower's spring margin falls as 1/w^2 and is 1 at the rig
     if (x < wj2) wj2 = x, at_deg = k * 0.01;
   }
   constexpr double kMassRtol = 2e-5;  // m_e's share of M_rs quoted to 5 figures
+  constexpr double kGridAngleAtol = 1e-9;  // deg: both take the same 0.01 degree grid point
   for (double rpm : {1500.0, 3000.0, 4500.0}) {
     CamFollowerParameters q = p;
     q.speed_rpm = rpm;
@@ -267,7 +270,7 @@ TEST_CASE("the rigid follower's spring margin falls as 1/w^2 and is 1 at the rig
     REQUIRE(m.spring_margin_min);
     INFO(rpm << " rpm");
     CHECK(m.spring_margin_min->value == Approx(wj2 / (w * w)).epsilon(kMassRtol));
-    CHECK(m.spring_margin_min->cam_angle_deg == Approx(at_deg).margin(1e-9));
+    CHECK(m.spring_margin_min->cam_angle_deg == Approx(at_deg).margin(kGridAngleAtol));
   }
   // The kinematic analysis jumps exactly where the margin is below 1.
   const SimulationResult fast = simulate_case(with({"analysis=kinematic", "speed_rpm=4500"}));
