@@ -81,12 +81,12 @@ struct TheoryResult {
 };
 
 TheoryResult theory(const Setup& s);
+TheoryResult theory_case(const Case& c);  // theory(resolve(c))
 
 // The warning for a contact stress over cam.contact_allowable_stress_Pa
 // (docs/model.md section 12.2), naming the stress, its cam angle and the
 // allowable; empty text without an allowable or below it. `whose` says
 // which stress it is ("contact stress", "rigid-follower contact stress").
 std::string contact_stress_warning(const Case& c, const std::optional<AtAngle>& stress, const std::string& whose);
-TheoryResult theory_case(const Case& c);  // theory(resolve(c))
 
 }  // namespace coscad
