@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   DistributedSession session(&argc, &argv);
   CLI::App app{"coscad: cam-follower system dynamics (COSCAD reference implementation)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("coscad ") + COSCAD_VERSION);
   coscad::cli::CommonOptions theory_opts, simulate_opts;
   coscad::cli::ValidateOptions validate_opts;
 
@@ -112,7 +113,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version exit 0; every misuse of the command line (an
+    // unknown option, a missing or out-of-range argument) is bad input:
+    // CLI11's message, exit 2 (README, "Exit status"), not CLI11's own codes.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   }
   try {
     if (*theory) return coscad::cli::run_theory(theory_opts);

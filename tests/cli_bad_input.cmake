@@ -3,11 +3,12 @@
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
-function(expect_failure message)
+# Bad input exits 2 (README, "Exit status"); a solver failure 4.
+function(expect_status status message)
   execute_process(COMMAND "${COSCAD}" ${ARGN}
     WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(rc EQUAL 0)
-    message(FATAL_ERROR "expected failure, got exit 0: ${ARGN}")
+  if(NOT rc EQUAL status)
+    message(FATAL_ERROR "expected exit ${status}, got ${rc}: ${ARGN}\n${err}")
   endif()
   string(FIND "${err}" "${message}" pos)
   if(pos EQUAL -1)
@@ -17,6 +18,10 @@ function(expect_failure message)
   if(left)
     message(FATAL_ERROR "output left behind by ${ARGN}: ${left}")
   endif()
+endfunction()
+
+function(expect_failure message)
+  expect_status(2 "${message}" ${ARGN})
 endfunction()
 
 expect_failure("coscad: error: --set: follower.mass_kg: expected a number in (0, 1000] kg, got -1"
@@ -39,9 +44,9 @@ expect_failure("--samples: Value 1 not in range 2 to 100000"
   validate --suite joint --samples 1 --json out.json)
 # A step too coarse for the stiffest mode: warned before the run, then the
 # non-finite state stops it with the time, cam angle, index and last values.
-expect_failure("coscad: warning: solver.step_deg = 0.5 deg is a time step of"
+expect_status(4 "coscad: warning: solver.step_deg = 0.5 deg is a time step of"
   simulate --set solver.step_deg=0.5 --set solver.output_step_deg=0.5 --json out.json --csv out.csv)
-expect_failure("coscad: error: solver rk4: state 2 is not finite at t = "
+expect_status(4 "coscad: error: solver rk4: state 2 is not finite at t = "
   simulate --set solver.step_deg=0.5 --set solver.output_step_deg=0.5 --json out.json --csv out.csv)
 expect_failure("coscad: error: --set: solver.rtol: expected a number in (0, 0.1] (relative, rk45, dop853 and cvode), got -1"
   simulate --set solver.method=rk45 --set solver.rtol=-1 --json out.json)
@@ -85,3 +90,14 @@ expect_failure("work_load_columns.csv:1: expected a header line 'cam_angle_deg,w
   simulate --set follower.work_load_file=${DATA}/work_load_columns.csv --json out.json --csv out.csv)
 expect_failure("program.table_file 'nosuch.csv': expected a readable CSV file, got no such readable file"
   simulate --set program.motion=table --set program.table_file=nosuch.csv --json out.json)
+# Misuse of the command line is bad input too: CLI11's message, exit 2.
+expect_failure("The following argument was not expected: --nosuch"
+  simulate --nosuch --json out.json)
+expect_failure("A subcommand is required")
+expect_failure("--json: 1 required TEXT missing"
+  simulate --json)
+# --version names the program and its version, exit 0.
+execute_process(COMMAND "${COSCAD}" --version RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "^coscad [0-9]+\\.[0-9]+\\.[0-9]+\n$")
+  message(FATAL_ERROR "coscad --version: expected 'coscad X.Y.Z' and exit 0, got ${rc}: '${out}' '${err}'")
+endif()
