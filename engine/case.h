@@ -54,6 +54,9 @@ struct LiftErrorCase {
 // receives their rows, never a path.
 struct CaseFiles {
   std::string program_table;                // program.table_file
+  // program.table_start_deg: the cam angle of the table's 0 deg (unset: 0),
+  // applied as the table is read (engine/lift_table_file.h).
+  std::optional<double> program_table_start_deg;
   // program.segment.N.table_file by segment ("": none), kept aligned with
   // model.program.segments by the case walker and apply_segment_value (set
   // it too when replacing the segments by hand).

@@ -107,7 +107,7 @@ const std::vector<KeyDef>& registry() {
     }
     {
       KeyDef d{"program.table_file", Type::text,
-               "path of a lift table CSV, columns cam_angle_deg and lift_m or lift_mm, for program.motion = table; relative to the case file",
+               "path of a lift table CSV, columns cam_angle_deg and lift_m or lift_mm, for program.motion = table; relative: in a case file to the case file's folder, in --set (or a JSON object or dict) to the current directory",
                {}, {}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) {
         c.files.program_table = std::get<std::string>(v);
@@ -124,6 +124,13 @@ const std::vector<KeyDef>& registry() {
                                 {0.0, 0.01, true, false}, "",
                                 [](Case& c) -> std::optional<double>& { return c.model.program.table_rounding_m; },
                                 "read off the decimals of the table"));
+    k.push_back(optional_number(
+        "program.table_start_deg",
+        "deg (the cam angle of the table's 0 deg: a row at table angle a is at cam angle a + this, past 360 wrapped, "
+        "so a table whose lift event crosses 0 deg can start the cam on a dwell; 360 minus it must be a row's angle)",
+        {0.0, 360.0, false, true}, "",
+        [](Case& c) -> std::optional<double>& { return c.files.program_table_start_deg; },
+        "0 (the table's angles are cam angles)"));
     k.push_back(number("cam.base_circle_diameter_m", "m", positive(10.0), "2 R_b",
                        [](Case& c) -> double& { return c.model.cam.base_circle_diameter_m; }));
     k.push_back(number("cam.roller_diameter_m", "m", positive(10.0), "2 R_r",
@@ -173,7 +180,7 @@ const std::vector<KeyDef>& registry() {
                        [](Case& c) -> double& { return c.model.follower.work_load_N; }));
     {
       KeyDef d{"follower.work_load_file", Type::text,
-               "path of a work-load CSV, columns cam_angle_deg and work_load_N, added to F_w; relative to the case file",
+               "path of a work-load CSV, columns cam_angle_deg and work_load_N, added to F_w; relative: in a case file to the case file's folder, in --set (or a JSON object or dict) to the current directory",
                {}, {}, "F_w(theta)", {}, {}};
       d.set = [](Case& c, const CaseValue& v) {
         c.files.work_load = std::get<std::string>(v);
@@ -234,7 +241,7 @@ const std::vector<KeyDef>& registry() {
     k.push_back(choice<NormalGenerator>("lift_error.generator", generator_names(), "RANDU + (A.9)",
                                         [](Case& c) -> NormalGenerator& { return c.lift_error.spec.generator; }));
     {
-      KeyDef d{"lift_error.file", Type::text, "path of an inspection CSV; relative to the case file", {}, {}, "", {}, {}};
+      KeyDef d{"lift_error.file", Type::text, "path of an inspection CSV; relative: in a case file to the case file's folder, in --set (or a JSON object or dict) to the current directory", {}, {}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) { c.lift_error.file = std::get<std::string>(v); };
       d.get = [](const Case& c) -> CaseValue { return c.lift_error.file; };
       k.push_back(d);
@@ -325,7 +332,7 @@ const std::vector<SegmentField>& segment_fields() {
        "program.polynomial_coefficients",
        [](SegmentSpec& s, const CaseValue& v) { s.polynomial_coefficients = std::get<std::vector<double>>(v); },
        [](const SegmentSpec& s) -> V { return CaseValue(s.polynomial_coefficients); }},
-      {"table_file", Type::text, "path of this segment's lift table CSV, motion = table; relative to the case file", {}, {},
+      {"table_file", Type::text, "path of this segment's lift table CSV, motion = table; relative: in a case file to the case file's folder, in --set (or a JSON object or dict) to the current directory", {}, {},
        "none",
        // A path: kept with the case's files (Case::files), set by apply_segment_value.
        [](SegmentSpec& s, const CaseValue&) { s.table.reset(); },

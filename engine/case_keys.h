@@ -76,7 +76,8 @@ double solver_rtol_min(SolverMethod m);
 
 // True for the keys whose values are paths of files (lift and work-load
 // tables, inspection data; segment fields as "program.segment.table_file"):
-// relative to the case file that gives them, or to the working directory.
+// a relative one is taken from the folder of the case file that gives it,
+// and from the current directory when --set (or a JSON object) gives it.
 bool is_path_key(const std::string& key);
 
 // True for the keys whose values are integers (cycles, seeds, columns): the

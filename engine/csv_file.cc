@@ -1,5 +1,6 @@
 #include "engine/csv_file.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -33,7 +34,37 @@ std::optional<double> number(const std::string& field) {
 
 std::string at_line(const std::string& source, int line) { return source + ":" + std::to_string(line); }
 
+bool contains(const std::vector<std::string>& fields, char c) {
+  return std::any_of(fields.begin(), fields.end(), [c](const std::string& f) { return f.find(c) != std::string::npos; });
+}
+
+bool only_digits(const std::string& field) {
+  const std::size_t start = !field.empty() && field[0] == '-' ? 1 : 0;
+  return field.size() > start &&
+         std::all_of(field.begin() + static_cast<std::ptrdiff_t>(start), field.end(),
+                     [](char c) { return c >= '0' && c <= '9'; });
+}
+
+std::string joined(const std::vector<std::string>& fields) {
+  std::string line;
+  for (const std::string& f : fields) line += (line.empty() ? "" : ",") + f;
+  return line;
+}
+
 }  // namespace
+
+std::string line_form_hint(const std::vector<std::string>& fields, std::size_t expected_fields) {
+  // A spreadsheet saving "CSV" in a locale with decimal commas separates
+  // fields by ';' (Excel) or tabs; with ',' between fields, decimal commas
+  // split each number in two.
+  const char* const reads = "coscad reads ',' between fields and '.' in numbers";
+  if (contains(fields, ';')) return std::string(" (the line is ';'-separated, with decimal commas?: ") + reads + ")";
+  if (contains(fields, '\t')) return std::string(" (the line is tab-separated: ") + reads + ")";
+  if (expected_fields > 0 && fields.size() > expected_fields && std::all_of(fields.begin(), fields.end(), only_digits)) {
+    return std::string(" (decimal commas? '0,5' for 0.5: ") + reads + ")";
+  }
+  return "";
+}
 
 std::vector<CsvRow> csv_rows(const std::string& text) {
   std::vector<CsvRow> rows;
@@ -88,7 +119,7 @@ CsvNumbers parse_numeric_csv(const std::string& text, const std::string& source,
     CsvRow& row = rows[r];
     const std::string at = at_line(source, row.line);
     const std::size_t n = row.fields.size();
-    if (n < 2) throw_input_error(at, fields_expected, std::to_string(n) + " field");
+    if (n < 2) throw_input_error(at, fields_expected, std::to_string(n) + " field" + line_form_hint(row.fields));
     if (columns == 0) columns = n;
     if (n != columns) throw_input_error(at, std::to_string(columns) + " fields like the first data line", std::to_string(n));
     CsvLine line;
@@ -96,11 +127,71 @@ CsvNumbers parse_numeric_csv(const std::string& text, const std::string& source,
     for (std::size_t i = 0; i < n; ++i) {
       const auto x = number(row.fields[i]);
       const std::string field = at + ": field " + std::to_string(i + 1);
-      if (!x) throw_input_error(field, field_what(i) + " (a number)", "'" + row.fields[i] + "'");
+      if (!x) throw_input_error(field, field_what(i) + " (a number)", "'" + row.fields[i] + "'" + line_form_hint(row.fields));
       if (!std::isfinite(*x)) throw_input_error(field, field_what(i) + " (finite)", format_number(*x));
       line.values.push_back(*x);
     }
     line.fields = std::move(row.fields);
+    t.lines.push_back(std::move(line));
+  }
+  return t;
+}
+
+CsvColumns parse_named_columns(const std::string& text, const std::string& source,
+                               const std::vector<std::vector<std::string>>& wanted,
+                               const std::string& header_expected,
+                               const std::function<std::string(std::size_t)>& field_what) {
+  CsvColumns t;
+  std::vector<CsvRow> rows = csv_rows(text);
+  const bool has_header = !rows.empty() && !number(rows.front().fields.front());
+  if (!has_header) {
+    throw_input_error(at_line(source, rows.empty() ? 1 : rows.front().line), header_expected,
+                      rows.empty() ? "no lines" : "no header" + line_form_hint(rows.front().fields));
+  }
+  const std::vector<std::string>& header = rows.front().fields;
+  t.header = joined(header);
+  t.header_line = rows.front().line;
+  const std::string at_header = at_line(source, t.header_line);
+  // The wanted columns first, in order; any further column is ignored.
+  for (std::size_t w = 0; w < wanted.size(); ++w) {
+    const std::vector<std::string>& names = wanted[w];
+    if (w >= header.size() || std::find(names.begin(), names.end(), header[w]) == names.end()) {
+      throw_input_error(at_header, header_expected, "'" + t.header + "'" + line_form_hint(header));
+    }
+    t.names.push_back(header[w]);
+  }
+  for (std::size_t i = wanted.size(); i < header.size(); ++i) {
+    const std::string field = at_header + ": field " + std::to_string(i + 1);
+    if (header[i].empty()) throw_input_error(field, "a column name (a further column is ignored when named)", "''");
+    for (std::size_t w = 0; w < wanted.size(); ++w) {
+      const std::vector<std::string>& names = wanted[w];
+      if (std::find(names.begin(), names.end(), header[i]) != names.end()) {
+        throw_input_error(field, "a name other than " + joined(names) + " (field " + std::to_string(w + 1) + " is " +
+                                     header[w] + ")",
+                          "'" + header[i] + "'");
+      }
+    }
+  }
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    CsvRow& row = rows[r];
+    const std::string at = at_line(source, row.line);
+    if (row.fields.size() != header.size()) {
+      throw_input_error(at, std::to_string(header.size()) + " comma-separated fields like the header '" + t.header + "'",
+                        std::to_string(row.fields.size()) + line_form_hint(row.fields, header.size()));
+    }
+    CsvLine line;
+    line.line = row.line;
+    for (std::size_t i = 0; i < wanted.size(); ++i) {
+      const std::string field = at + ": field " + std::to_string(i + 1);
+      const auto x = number(row.fields[i]);
+      if (!x) {
+        throw_input_error(field, field_what(i) + " (a number)",
+                          "'" + row.fields[i] + "'" + line_form_hint(row.fields, header.size()));
+      }
+      if (!std::isfinite(*x)) throw_input_error(field, field_what(i) + " (finite)", format_number(*x));
+      line.values.push_back(*x);
+      line.fields.push_back(row.fields[i]);
+    }
     t.lines.push_back(std::move(line));
   }
   return t;

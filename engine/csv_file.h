@@ -56,6 +56,32 @@ CsvNumbers parse_numeric_csv(const std::string& text, const std::string& source,
                              const std::function<std::string(std::size_t)>& field_what,
                              const std::string& fields_expected);
 
+// The named-column layer (lift and work-load tables): the first row is a
+// header line naming the columns. The first columns are `wanted`'s, in
+// order, each as one of the names it may go by ({"lift_m", "lift_mm"}),
+// else InputError "<source>:<line>: expected <header_expected>, got
+// '<header>'". A further column must have a name (not empty, not a wanted
+// one again) and is ignored: its fields are not read. Each data line has as
+// many fields as the header, and the wanted ones are finite numbers
+// (`field_what(i)` says what column i holds). Each line's values and fields
+// are the wanted columns'.
+struct CsvColumns {
+  std::vector<std::string> names;  // the name each wanted column goes by in the file
+  std::string header;              // the header line as written, for messages
+  int header_line = 0;
+  std::vector<CsvLine> lines;
+};
+CsvColumns parse_named_columns(const std::string& text, const std::string& source,
+                               const std::vector<std::vector<std::string>>& wanted,
+                               const std::string& header_expected,
+                               const std::function<std::string(std::size_t)>& field_what);
+
+// Why a line may not read as comma-separated numbers: "" or a hint that
+// starts with a space, " (the line is ';'-separated: ...)" or tab-separated,
+// and with `expected_fields` > 0, decimal commas ("0,5" for 0.5: more
+// fields than expected, each only digits).
+std::string line_form_hint(const std::vector<std::string>& fields, std::size_t expected_fields = 0);
+
 // The whole file; throws InputError "<what> '<path>': expected a readable
 // CSV file, got no such readable file".
 std::string read_text_file(const std::string& path, const std::string& what);

@@ -22,7 +22,7 @@ namespace {
 
 std::string state_text(std::span<const double> x) {
   std::string s = "[";
-  for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + format_number(x[i]);
+  for (std::size_t i = 0; i < x.size(); ++i) s += (i ? ", " : "") + format_readable(x[i]);
   return s + "]";
 }
 
@@ -43,8 +43,8 @@ class Recorder {
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (!std::isfinite(x[i])) {
         throw SolverFailure("solver " + to_string(r_.resolved.solver.method) + ": state " + std::to_string(i) +
-                            " is not finite at t = " + format_number(t) + " s (nominal cam angle " +
-                            format_number(t * system_.derived().omega_rad_per_s * 180.0 / std::numbers::pi) +
+                            " is not finite at t = " + format_readable(t) + " s (nominal cam angle " +
+                            format_readable(t * system_.derived().omega_rad_per_s * 180.0 / std::numbers::pi) +
                             " deg); last good state " + state_text(last_good_));
       }
     }
@@ -214,8 +214,8 @@ std::string rk4_stability_warning(const Setup& s) {
   constexpr double kLimit = 2.0 * std::numbers::sqrt2;
   const double hw = h * w_max;
   if (hw < 0.9 * kLimit) return "";
-  return "solver.step_deg = " + format_number(c.solver.step_deg) + " deg is a time step of " + format_number(h) +
-         " s; the stiffest mode (" + format_number(w_max) + " rad/s) gives h w = " + format_number(hw) +
+  return "solver.step_deg = " + format_number(c.solver.step_deg) + " deg is a time step of " + format_readable(h) +
+         " s; the stiffest mode (" + format_readable(w_max) + " rad/s) gives h w = " + format_readable(hw) +
          (hw >= kLimit ? ", beyond" : ", close to") + " RK4's stability limit 2.83: expect a diverging or badly damped run "
          "(a smaller step, or solver.method = rk45, dop853 or cvode)";
 }

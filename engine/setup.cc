@@ -20,7 +20,7 @@ ProgramSpec program_spec(const Case& c) {
   if (spec.motion == "table" && !c.program_segments_given) spec.segments.clear();
   const CaseFiles& files = c.files;
   if (!files.program_table.empty() && !spec.table) {
-    spec.table = std::make_shared<const LiftTable>(read_lift_table_file(files.program_table, "program.table_file"));
+    spec.table = std::make_shared<const LiftTable>(read_program_table(c));
   }
   for (std::size_t i = 0; i < spec.segments.size() && i < files.segment_tables.size(); ++i) {
     SegmentSpec& s = spec.segments[i];

@@ -123,7 +123,7 @@ bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
       for (std::size_t k : rows) {
         if (std::abs(t.lift_m[k] - level) > tol) {
           throw_input_error(t.source + ":" + std::to_string(t.line[k]) + ": field 2",
-                            "a lift within " + format_number(tol) + " m of the level " + format_number(level) +
+                            "a lift within " + format_readable(tol) + " m of the level " + format_readable(level) +
                                 " m of the dwell program.segment[" + std::to_string(i + 1) + "] (" +
                                 format_number(start) + "-" + format_number(segs[i].end_deg) + " deg)",
                             format_number(t.lift_m[k]) + " m");
@@ -243,7 +243,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
         throw_input_error(key, std::string("a table that ") + (s.kind == SegmentKind::dwell ? "holds its level" :
                                                                s.kind == SegmentKind::rise ? "ends above its start" : "ends below its start") +
                                    " (kind " + segment_kind_name(s.kind) + ")",
-                          "a change of " + format_number(travel) + " m in " + s.table->source);
+                          "a change of " + format_readable(travel) + " m in " + s.table->source);
       }
     } else if (s.kind != SegmentKind::dwell) {
       const double travel = s.lift_m == 0.0 ? spec.lift_m : s.lift_m;
@@ -262,7 +262,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     }
     if (level < -level_tolerance_) {
       throw_input_error(key, "a lift that stays at or above the base circle (s >= 0 m)",
-                        "s = " + format_number(level) + " m at its end");
+                        "s = " + format_readable(level) + " m at its end");
     }
     max_level_ = std::max(max_level_, std::max(level, seg.start_level_m));
     segments_.push_back(seg);
@@ -274,7 +274,7 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
   }
   if (std::abs(level) > level_tolerance_) {
     throw_input_error("program.segment", "a closed program (total rise = total return)",
-                      "final lift " + format_number(level) + " m");
+                      "final lift " + format_readable(level) + " m");
   }
   for (const Segment& seg : segments_) {
     const double beta = seg.end_rad - seg.start_rad;

@@ -23,4 +23,11 @@ std::string format_number(double value) {
   return std::string(buffer, result.ptr);
 }
 
+std::string format_readable(double value) {
+  if (!std::isfinite(value)) return format_number(value);
+  char buffer[64];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 6);
+  return std::string(buffer, result.ptr);
+}
+
 }  // namespace coscad

@@ -20,7 +20,13 @@ class InputError : public std::runtime_error {
 [[noreturn]] void throw_input_error(const std::string& input, const std::string& expected,
                                     const std::string& received);
 
-// Shortest round-trip text of a double, for messages and JSON-free output.
+// Shortest round-trip text of a double, for messages and JSON-free output:
+// a value as it was written (an input echoed back, a range's bound).
 std::string format_number(double value);
+
+// A computed number as a person reads it in a message: 6 significant digits,
+// like printf's %.6g (2.000001e-06 for 2e-6 + 1e-12, 0.000250161), so a sum
+// or a mean does not print its binary rounding (2.0000009999999997e-06).
+std::string format_readable(double value);
 
 }  // namespace coscad
