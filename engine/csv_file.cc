@@ -166,7 +166,9 @@ CsvColumns parse_named_columns(const std::string& text, const std::string& sourc
     for (std::size_t w = 0; w < wanted.size(); ++w) {
       const std::vector<std::string>& names = wanted[w];
       if (std::find(names.begin(), names.end(), header[i]) != names.end()) {
-        throw_input_error(field, "a name other than " + joined(names) + " (field " + std::to_string(w + 1) + " is " +
+        std::string either;
+        for (const std::string& n : names) either += (either.empty() ? "" : " or ") + n;
+        throw_input_error(field, "a name other than " + either + " (field " + std::to_string(w + 1) + " is " +
                                      header[w] + ")",
                           "'" + header[i] + "'");
       }

@@ -21,10 +21,11 @@ constexpr double kMinLiftMm = 0.1;
 // whole-cam fit uses the same, reference/lift_table.cc).
 constexpr double kAngleMatchDeg = 1e-6;
 // A whole-cam table whose last angle lies where a turn in radians ends
-// (within kMaxTableGapDeg of 2 pi, or at it up to a rounding) is taken for
-// radians under its cam_angle_deg header.
+// (within kMaxTableGapDeg of 2 pi, doubled for the rounding of the written
+// radians, or at 2 pi up to a rounding) is taken for radians under its
+// cam_angle_deg header; in degrees it would be refused as short of 360.
 constexpr double kTurnRad = 2.0 * std::numbers::pi;
-constexpr double kRadiansLastMin = kTurnRad - kMaxTableGapDeg * std::numbers::pi / 180.0;
+constexpr double kRadiansLastMin = kTurnRad - 2.0 * kMaxTableGapDeg * std::numbers::pi / 180.0;
 constexpr double kRadiansLastMax = kTurnRad * (1.0 + 1e-3);
 
 // The quantum of a written number: 10^(exponent - decimals), "9.000" 1e-3,
@@ -160,8 +161,8 @@ LiftTable turn_lift_table(const LiftTable& t, double start_deg, std::optional<do
   if (std::abs(t.lift_m[last] - y0) > allowed) {
     throw_input_error(row(last, 2),
                       "a whole-cam table that closes: the lift at " + format_number(t.angle_deg[last]) + " deg within " +
-                          format_readable(allowed) + " m of the lift at 0 deg, " + format_number(y0) + " m",
-                      format_number(t.lift_m[last]) + " m");
+                          format_readable(allowed) + " m of the lift at 0 deg, " + format_readable(y0) + " m",
+                      format_readable(t.lift_m[last]) + " m");
   }
   const std::size_t kept = has_360 ? last : rows;  // a 360 row is the 0 row again
   // Table angle a is at cam angle a + start_deg; those at or past 360 wrap.
@@ -222,7 +223,7 @@ LiftTable read_program_table(const Case& c) {
                       "the lift at cam angle 0 on the base circle, 0 m within " + format_readable(allowed) +
                           " m (a lift event that crosses 0 deg: set program.table_start_deg, the cam angle of the "
                           "table's 0 deg, to put a dwell at cam angle 0)",
-                      format_number(t.lift_m.front()) + " m");
+                      format_readable(t.lift_m.front()) + " m");
   }
   return t;
 }

@@ -126,7 +126,7 @@ bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
                             "a lift within " + format_readable(tol) + " m of the level " + format_readable(level) +
                                 " m of the dwell program.segment[" + std::to_string(i + 1) + "] (" +
                                 format_number(start) + "-" + format_number(segs[i].end_deg) + " deg)",
-                            format_number(t.lift_m[k]) + " m");
+                            format_readable(t.lift_m[k]) + " m");
         }
       }
       dwell_level_[i] = level;

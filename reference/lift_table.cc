@@ -82,8 +82,8 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
     if (std::abs(t.lift_m[last] - y0) > allowed) {
       throw_input_error(row_at(t, last) + ": field 2",
                         "a whole-cam table that closes: the lift at " + format_number(t.angle_deg[last]) +
-                            " deg within " + format_readable(allowed) + " m of the lift at 0 deg, " + format_number(y0) + " m",
-                        format_number(t.lift_m[last]) + " m");
+                            " deg within " + format_readable(allowed) + " m of the lift at 0 deg, " + format_readable(y0) + " m",
+                        format_readable(t.lift_m[last]) + " m");
     }
     for (std::size_t i = 0; i < (has_360 ? last : rows); ++i) used.push_back(i);
   } else {
@@ -106,7 +106,7 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
       throw_input_error(row_at(t, used.front()) + ": field 2",
                         "the lift the program reaches at " + format_number(start_deg) + " deg, " +
                             format_readable(*start_level_m) + " m (within the rounding)",
-                        format_number(t.lift_m[used.front()]) + " m");
+                        format_readable(t.lift_m[used.front()]) + " m");
     }
   }
   for (std::size_t i : used) {

@@ -116,6 +116,7 @@ add_test(NAME report_browser COMMAND ${CMAKE_COMMAND}
   -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.cmake)
 coscad_add_test(test_lift_table test_lift_table.cc)
+coscad_add_test(test_table_inputs test_table_inputs.cc)
 add_test(NAME cli_keys_readme COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_keys_readme.cmake)

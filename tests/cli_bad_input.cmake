@@ -90,6 +90,38 @@ expect_failure("work_load_columns.csv:1: expected a header line 'cam_angle_deg,w
   simulate --set follower.work_load_file=${DATA}/work_load_columns.csv --json out.json --csv out.csv)
 expect_failure("program.table_file 'nosuch.csv': expected a readable CSV file, got no such readable file"
   simulate --set program.motion=table --set program.table_file=nosuch.csv --json out.json)
+# Tables as spreadsheets and CAD programs export them: refused with the
+# file, the line, the expected form and a hint.
+expect_failure("lift_metres_under_mm.csv:15: field 2: expected lifts in mm under the header lift_mm, the largest at least 0.1 mm, got lift values 0 to 0.01 under lift_mm: these look like metres"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_metres_under_mm.csv --json out.json --csv out.csv)
+expect_failure("lift_semicolon.csv:2: expected a header line 'cam_angle_deg,lift_m' or 'cam_angle_deg,lift_mm', got 'cam_angle_deg;lift_mm' (the line is ';'-separated, with decimal commas?"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_semicolon.csv --json out.json)
+expect_failure("lift_decimal_comma.csv:3: expected 2 comma-separated fields like the header 'cam_angle_deg,lift_mm', got 4 (decimal commas? '0,5' for 0.5"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_decimal_comma.csv --json out.json)
+expect_failure("lift_radians.csv:74: field 1: expected cam angles in deg covering 0-360 under the header cam_angle_deg, got angles 0 to 6.195919: these look like radians"
+  theory --set program.motion=table --set program.table_file=${DATA}/lift_radians.csv --json out.json)
+# A rise through the table's 0 deg: refused without program.table_start_deg,
+# naming the row and the key; a start that lands no row on 0 deg is refused.
+expect_failure("lift_bom_crossing_zero.csv:4: field 2: expected the lift at cam angle 0 on the base circle, 0 m within"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_bom_crossing_zero.csv --json out.json)
+expect_failure("coscad: error: program.table_start_deg: expected a cam angle that puts a row of"
+  simulate --set program.motion=table --set program.table_file=${DATA}/lift_bom_crossing_zero.csv
+  --set program.table_start_deg=62 --json out.json)
+expect_failure("coscad: error: --set: program.table_start_deg: expected a number in [0, 360) deg"
+  simulate --set program.table_start_deg=-10 --json out.json)
+expect_failure("work_load_closing.csv:7: field 2: expected the work load of the 0 deg row, 10 N"
+  simulate --set follower.work_load_file=${DATA}/work_load_closing.csv --json out.json --csv out.csv)
+# ... and the same table with its byte-order mark, turned, and a work-load
+# table with its closing 360 row, run.
+execute_process(COMMAND "${COSCAD}" simulate --set program.motion=table
+  --set program.table_file=${DATA}/lift_bom_crossing_zero.csv --set program.table_start_deg=60
+  --set follower.work_load_file=${DATA}/work_load_360.csv --set cycles=1 --json out.json
+  WORKING_DIRECTORY "${WORK}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT EXISTS "${WORK}/out.json")
+  message(FATAL_ERROR "a turned table with a byte-order mark and a 360-row work load: expected a run, got ${rc}: ${err}")
+endif()
+file(REMOVE "${WORK}/out.json")
+
 # Misuse of the command line is bad input too: CLI11's message, exit 2.
 expect_failure("The following argument was not expected: --nosuch"
   simulate --nosuch --json out.json)
