@@ -127,7 +127,7 @@ const std::vector<KeyDef>& registry() {
     k.push_back(optional_number(
         "program.table_start_deg",
         "deg (the cam angle of the table's 0 deg: a row at table angle a is at cam angle a + this, past 360 wrapped, "
-        "so a table whose lift event crosses 0 deg can start the cam on a dwell; 360 minus it must be a row's angle)",
+        "so a table whose lift event crosses 0 deg can start the cam on the base circle; 360 minus it must be a row's angle)",
         {0.0, 360.0, false, true}, "",
         [](Case& c) -> std::optional<double>& { return c.files.program_table_start_deg; },
         "0 (the table's angles are cam angles)"));

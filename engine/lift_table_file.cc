@@ -222,7 +222,7 @@ LiftTable read_program_table(const Case& c) {
     throw_input_error(at_row(path, t.line.front(), 2),
                       "the lift at cam angle 0 on the base circle, 0 m within " + format_readable(allowed) +
                           " m (a lift event that crosses 0 deg: set program.table_start_deg, the cam angle of the "
-                          "table's 0 deg, to put a dwell at cam angle 0)",
+                          "table's 0 deg, to put the base circle at cam angle 0)",
                       format_readable(t.lift_m.front()) + " m");
   }
   return t;

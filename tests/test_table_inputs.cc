@@ -212,7 +212,7 @@ TEST_CASE("program.table_start_deg turns a table whose lift event crosses 0 deg"
                     Catch::StartsWith(crossing + ":3: field 2: expected the lift at cam angle 0 on the base circle, 0 m "
                                                  "within ") &&
                         Catch::EndsWith(" m (a lift event that crosses 0 deg: set program.table_start_deg, the cam "
-                                        "angle of the table's 0 deg, to put a dwell at cam angle 0), got 0.00131 m"));
+                                        "angle of the table's 0 deg, to put the base circle at cam angle 0), got 0.00131 m"));
   apply_assignment(t, "program.table_start_deg=54.5");
   Case t360 = table_case(crossing_360);
   apply_assignment(t360, "program.table_start_deg=54.5");
@@ -295,7 +295,7 @@ TEST_CASE("program.table_start_deg refuses a turn that lands no row on 0 deg, an
   CHECK_THROWS_WITH(apply_assignment(o, "program.table_start_deg=360"),
                     "--set: program.table_start_deg: expected a number in [0, 360) deg (the cam angle of the table's 0 "
                     "deg: a row at table angle a is at cam angle a + this, past 360 wrapped, so a table whose lift "
-                    "event crosses 0 deg can start the cam on a dwell; 360 minus it must be a row's angle), got 360");
+                    "event crosses 0 deg can start the cam on the base circle; 360 minus it must be a row's angle), got 360");
 }
 
 TEST_CASE("a base level near 0 passes; far from it the 0 deg row is named", "[table][input]") {
