@@ -161,8 +161,8 @@ LiftTable turn_lift_table(const LiftTable& t, double start_deg, std::optional<do
   if (std::abs(t.lift_m[last] - y0) > allowed) {
     throw_input_error(row(last, 2),
                       "a whole-cam table that closes: the lift at " + format_number(t.angle_deg[last]) + " deg within " +
-                          format_readable(allowed) + " m of the lift at 0 deg, " + format_readable(y0) + " m",
-                      format_readable(t.lift_m[last]) + " m");
+                          format_readable(allowed) + " m of the lift at 0 deg, " + format_readable(y0, 10) + " m",
+                      format_readable(t.lift_m[last], 10) + " m");
   }
   const std::size_t kept = has_360 ? last : rows;  // a 360 row is the 0 row again
   // Table angle a is at cam angle a + start_deg; those at or past 360 wrap.
@@ -223,7 +223,7 @@ LiftTable read_program_table(const Case& c) {
                       "the lift at cam angle 0 on the base circle, 0 m within " + format_readable(allowed) +
                           " m (a lift event that crosses 0 deg: set program.table_start_deg, the cam angle of the "
                           "table's 0 deg, to put the base circle at cam angle 0)",
-                      format_readable(t.lift_m.front()) + " m");
+                      format_readable(t.lift_m.front(), 10) + " m");
   }
   return t;
 }

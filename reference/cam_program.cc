@@ -123,10 +123,10 @@ bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
       for (std::size_t k : rows) {
         if (std::abs(t.lift_m[k] - level) > tol) {
           throw_input_error(t.source + ":" + std::to_string(t.line[k]) + ": field 2",
-                            "a lift within " + format_readable(tol) + " m of the level " + format_readable(level) +
+                            "a lift within " + format_readable(tol) + " m of the level " + format_readable(level, 10) +
                                 " m of the dwell program.segment[" + std::to_string(i + 1) + "] (" +
                                 format_number(start) + "-" + format_number(segs[i].end_deg) + " deg)",
-                            format_readable(t.lift_m[k]) + " m");
+                            format_readable(t.lift_m[k], 10) + " m");
         }
       }
       dwell_level_[i] = level;

@@ -23,10 +23,10 @@ std::string format_number(double value) {
   return std::string(buffer, result.ptr);
 }
 
-std::string format_readable(double value) {
+std::string format_readable(double value, int significant_digits) {
   if (!std::isfinite(value)) return format_number(value);
   char buffer[64];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 6);
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, significant_digits);
   return std::string(buffer, result.ptr);
 }
 

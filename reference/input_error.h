@@ -27,6 +27,10 @@ std::string format_number(double value);
 // A computed number as a person reads it in a message: 6 significant digits,
 // like printf's %.6g (2.000001e-06 for 2e-6 + 1e-12, 0.000250161), so a sum
 // or a mean does not print its binary rounding (2.0000009999999997e-06).
-std::string format_readable(double value);
+// Values compared at a finer tolerance (a table's lifts, within two of its
+// roundings) take more digits: 10 show any lift a table writes (up to 1 m to
+// 1e-10 m) and drop a conversion's rounding (1.31 mm as 0.00131 m, not
+// 0.0013100000000000002).
+std::string format_readable(double value, int significant_digits = 6);
 
 }  // namespace coscad

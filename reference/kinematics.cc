@@ -14,7 +14,7 @@ CamGeometry make_cam_geometry(const CamParameters& cam) {
   const double r0 = rb + rr;
   if (!(std::abs(cam.offset_m) < r0)) {
     throw_input_error("cam.offset_m",
-                      "|e| < R_b + R_r = " + format_number(r0) + " m", format_number(cam.offset_m));
+                      "|e| < R_b + R_r = " + format_readable(r0) + " m", format_number(cam.offset_m));
   }
   return {rb, rr, cam.offset_m, std::sqrt(r0 * r0 - cam.offset_m * cam.offset_m)};
 }

@@ -82,8 +82,8 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
     if (std::abs(t.lift_m[last] - y0) > allowed) {
       throw_input_error(row_at(t, last) + ": field 2",
                         "a whole-cam table that closes: the lift at " + format_number(t.angle_deg[last]) +
-                            " deg within " + format_readable(allowed) + " m of the lift at 0 deg, " + format_readable(y0) + " m",
-                        format_readable(t.lift_m[last]) + " m");
+                            " deg within " + format_readable(allowed) + " m of the lift at 0 deg, " + format_readable(y0, 10) + " m",
+                        format_readable(t.lift_m[last], 10) + " m");
     }
     for (std::size_t i = 0; i < (has_360 ? last : rows); ++i) used.push_back(i);
   } else {
@@ -105,8 +105,8 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
     if (start_level_m && std::abs(t.lift_m[used.front()] - *start_level_m) > two_roundings(q)) {
       throw_input_error(row_at(t, used.front()) + ": field 2",
                         "the lift the program reaches at " + format_number(start_deg) + " deg, " +
-                            format_readable(*start_level_m) + " m (within the rounding)",
-                        format_readable(t.lift_m[used.front()]) + " m");
+                            format_readable(*start_level_m, 10) + " m (within the rounding)",
+                        format_readable(t.lift_m[used.front()], 10) + " m");
     }
   }
   for (std::size_t i : used) {
