@@ -14,6 +14,8 @@
 #include <numbers>
 #include <string>
 
+#include <unistd.h>
+
 #include "engine/case_file.h"
 #include "engine/case_keys.h"
 #include "engine/lift_table_file.h"
@@ -37,10 +39,12 @@ std::string message_of(const std::function<void()>& f) {
   return "(no error)";
 }
 
-// A folder of its own under the temporary directory, removed at the end.
+// A folder of its own under the temporary directory (named by the test and
+// the process, so parallel runs do not share it), removed at the end.
 struct TempDir {
   fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / ("coscad_table_inputs_" + name)) {
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() / ("coscad_table_inputs_" + name + "_" + std::to_string(::getpid()))) {
     fs::remove_all(path);
     fs::create_directories(path);
   }
@@ -122,7 +126,7 @@ TEST_CASE("a byte-order mark and further named columns leave a table as it is", 
         "t.csv:2: expected 3 comma-separated fields like the header 'cam_angle_deg,lift_mm,v', got 2");
 }
 
-TEST_CASE("a byte-order mark runs end to end, as the same table without it", "[table][input]") {
+TEST_CASE("a byte-order mark runs end to end as the same table without it", "[table][input]") {
   const TempDir dir("bom");
   const std::string plain = basic_cam_csv(1.0, 0);
   const Setup a = resolve(table_case(dir.write("plain.csv", plain)));
@@ -175,7 +179,7 @@ TEST_CASE("exports that look right but are not are refused with a hint", "[table
                "0 to 6.265732: these look like radians (write degrees)");
 }
 
-TEST_CASE("a work-load table takes a closing 360 row equal to its first, and further named columns",
+TEST_CASE("a work-load table takes a closing 360 row equal to its first and further named columns",
           "[table][input][work_load]") {
   const std::string rows = "0,10.0\n90,20\n180,30\n270,20\n";
   const WorkLoadTable a = parse_work_load_text("cam_angle_deg,work_load_N\n" + rows, "w.csv");
@@ -275,7 +279,7 @@ TEST_CASE("a turn by an angle inexact in binary gives the same cam within the fi
   }
 }
 
-TEST_CASE("program.table_start_deg refuses a turn that lands no row on 0 deg, and a table that does not close",
+TEST_CASE("program.table_start_deg refuses a turn that lands no row on 0 deg and a table that does not close",
           "[table][input]") {
   const TempDir dir("turn_bad");
   Case t = table_case(dir.write("crossing.csv", basic_cam_csv(0.5, 109)));
@@ -298,7 +302,7 @@ TEST_CASE("program.table_start_deg refuses a turn that lands no row on 0 deg, an
                     "event crosses 0 deg can start the cam on the base circle; 360 minus it must be a row's angle), got 360");
 }
 
-TEST_CASE("a base level near 0 passes; far from it the 0 deg row is named", "[table][input]") {
+TEST_CASE("a base level near 0 passes and one far from it is refused at its 0 deg row", "[table][input]") {
   // The valve cam of data/cases raised by 2 um (within its 3 um level
   // tolerance: the program accepts it) and by 0.1 mm (no fit of 1 um rows
   // reaches 0 from there).
@@ -328,7 +332,7 @@ TEST_CASE("a base level near 0 passes; far from it the 0 deg row is named", "[ta
                         Catch::EndsWith("got 0.0001 m"));
 }
 
-TEST_CASE("a path in a case file is relative to its folder, a --set path to the current directory",
+TEST_CASE("a path in a case file is relative to its folder and a --set path to the current directory",
           "[case][input]") {
   const TempDir dir("paths");
   const std::string table = basic_cam_csv(1.0, 0);
