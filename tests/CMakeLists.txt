@@ -42,6 +42,8 @@ target_link_libraries(test_benchmark_kit PRIVATE tomlplusplus::tomlplusplus)
 coscad_add_test(test_flights test_flights.cc)
 coscad_add_test(test_cam_geometry test_cam_geometry.cc)
 coscad_add_test(test_setup test_setup.cc)
+coscad_add_test(test_table_segments test_table_segments.cc)
+coscad_add_test(test_table_rounding test_table_rounding.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.
@@ -62,6 +64,11 @@ add_test(NAME cli_cam_geometry COMMAND ${CMAKE_COMMAND}
 add_test(NAME cli_plot COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_plot -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_plot.cmake)
+# reports/make_figures.py on synthetic traces: each kind drawn twice to the
+# same bytes, what it shows (the contact-force axis from 0, the spring
+# margin's gaps, breaks and segments) and its refusals of bad input.
+add_test(NAME make_figures_self_test COMMAND python3 ${PROJECT_SOURCE_DIR}/reports/make_figures.py
+  --self-test ${CMAKE_CURRENT_BINARY_DIR}/make_figures_self_test)
 add_test(NAME cli_compare COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
   -DSOURCE=${PROJECT_SOURCE_DIR}
