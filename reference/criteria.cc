@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace coscad {
 namespace {
@@ -46,7 +47,24 @@ Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram&
   Extremum upper_dwell;
   double sum_sq = 0.0, speed_dev = 0.0;
   ExtremumAt force, stress, margin;
-  for (const SystemSample& s : cycle) {
+  // Each stroke's flanks: its samples before and after the one of its
+  // largest theoretical speed |s'| w (docs/model.md section 12), which goes
+  // by the sign of its own a_th. For a law this is the sign of a_th, which
+  // changes once, at that speed; a fitted table's a_th also changes sign at
+  // its rest ends by its rounding, which must not move those samples
+  // between the classes. Samples are ordered by their angle from the
+  // segment's start (the cycle's first sample, just short of 360 deg,
+  // belongs to the end of the last segment).
+  const std::vector<Segment>& segments = program.segments();
+  auto from_start = [&](const SystemSample& s) { return wrap_angle(s.cam_angle_rad - segments[s.segment].start_rad); };
+  std::vector<double> peak_speed(segments.size(), -1.0);
+  std::vector<std::size_t> peak_sample(segments.size(), 0);
+  for (std::size_t i = 0; i < cycle.size(); ++i) {
+    const double v = std::abs(cycle[i].theoretical_velocity_m_per_s);
+    if (v > peak_speed[cycle[i].segment]) peak_speed[cycle[i].segment] = v, peak_sample[cycle[i].segment] = i;
+  }
+  for (std::size_t i = 0; i < cycle.size(); ++i) {
+    const SystemSample& s = cycle[i];
     const double angle_deg = wrap_angle(s.cam_angle_rad) * (180.0 / std::numbers::pi);
     force.add(s.contact_force_N, angle_deg);
     stress.add(s.contact_stress_Pa, angle_deg);
@@ -63,8 +81,14 @@ Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram&
     k.actual.add(s.follower_accel_m_per_s2);
     k.theoretical.add(s.theoretical_accel_m_per_s2);
     k.torque.add(s.cam_torque_N_m);
-    if (s.theoretical_accel_m_per_s2 > 0.0) k.force_positive_accel.add(s.contact_force_N);
-    if (s.theoretical_accel_m_per_s2 < 0.0) k.force_negative_accel.add(s.contact_force_N);
+    // The first flank accelerates the follower away from the base circle
+    // on a rise (a_th > 0) and towards it on a return (a_th < 0).
+    const double away = seg.kind == SegmentKind::rise ? 1.0 : -1.0;  // a_th's sign on the first flank
+    const std::size_t peak = peak_sample[s.segment];
+    const double at = from_start(s), peak_at = from_start(cycle[peak]);
+    const bool first_flank = at < peak_at || (i == peak && away * s.theoretical_accel_m_per_s2 > 0.0);
+    if (first_flank == (seg.kind == SegmentKind::rise)) k.force_positive_accel.add(s.contact_force_N);
+    else k.force_negative_accel.add(s.contact_force_N);
     k.jump = k.jump.value_or(false) || s.vertical_force_N <= 0.0;
   }
   if (!cycle.empty()) c.rms_deviation_m_per_s2 = std::sqrt(sum_sq / cycle.size());

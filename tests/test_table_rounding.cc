@@ -151,7 +151,7 @@ TEST_CASE("a shifted rounding grid keeps every row within half a quantum of the 
   CHECK(offsets.size() == 20);
 }
 
-TEST_CASE("at 0.1 um forces and torques are within 1 % for four laws and the RMS deviation within 5 % for two",
+TEST_CASE("at 0.1 um forces and torques are within 1 % for the five laws and the RMS deviation within 5 % for two",
           "[table][rounding]") {
   struct Expect {
     const char* law;
@@ -162,7 +162,7 @@ TEST_CASE("at 0.1 um forces and torques are within 1 % for four laws and the RMS
   const Expect expected[] = {{"cycloidal", true, -0.0029},
                              {"modified_trapezoidal", true, -0.0770},
                              {"polynomial_345", true, -0.0273},
-                             {"polynomial_4567", false, 0.6797},
+                             {"polynomial_4567", true, 0.6797},
                              {"modified_sine", true, -0.0692}};
   for (const Expect& e : expected) {
     INFO(e.law);
@@ -176,22 +176,20 @@ TEST_CASE("at 0.1 um forces and torques are within 1 % for four laws and the RMS
     CHECK((std::abs(rms) <= kIssueRmsRel) == (std::abs(e.rms_rel) <= kIssueRmsRel));
     const Forces f = force_differences(b.criteria, a.criteria);
     CHECK((worst(f) <= kIssueForceRel) == e.forces_within_1_pct);
-    if (e.forces_within_1_pct) continue;
-    // 4-5-6-7: the fitted acceleration has the wrong sign in the first and
+    // 4-5-6-7's fitted acceleration has the wrong sign in the first and
     // last 0.8 degree of each stroke (-6.6 m/s^2 where the law's is 0 to
-    // 2.3), so the criteria that split a stroke by that sign take in
-    // dwell-level forces: measured rise min -26.9 %, return max +14.0 %,
-    // return min -15.3 %.
-    CHECK(std::abs(f.rise_min - -0.2693) <= kMeasuredAtol);
-    CHECK(std::abs(f.return_max - 0.1397) <= kMeasuredAtol);
-    CHECK(std::abs(f.return_min - -0.1535) <= kMeasuredAtol);
-    // The same run sorted by the sign of the law's acceleration is within 1 %.
-    std::vector<SystemSample> cycle = b.cycle;
-    const CamProgram law(closed.model.program);
-    const double w2 = b.derived.omega_rad_per_s * b.derived.omega_rad_per_s;
-    for (SystemSample& s : cycle) s.theoretical_accel_m_per_s2 = law.at(s.cam_angle_rad).d2s * w2;
-    CHECK(worst(force_differences(compute_criteria(cycle, *b.program, b.derived.omega_rad_per_s), a.criteria)) <=
-          kIssueForceRel);
+    // 2.3): the criteria's flanks (split at the largest theoretical speed)
+    // keep those samples where the law has them; sorted by the sign of the
+    // fitted a_th instead, the rise minimum took in dwell-level forces
+    // (measured -26.9 %).
+    if (std::string(e.law) == "polynomial_4567") {
+      std::vector<SystemSample> cycle = b.cycle;
+      const CamProgram law(closed.model.program);
+      const double w2 = b.derived.omega_rad_per_s * b.derived.omega_rad_per_s;
+      for (SystemSample& s : cycle) s.theoretical_accel_m_per_s2 = law.at(s.cam_angle_rad).d2s * w2;
+      CHECK(worst(force_differences(compute_criteria(cycle, *b.program, b.derived.omega_rad_per_s), a.criteria)) <=
+            kIssueForceRel);
+    }
   }
 }
 
@@ -212,15 +210,11 @@ TEST_CASE("study table_rounding: its tables with the spread over equally valid o
       CHECK(r["fine"]["criteria"]["rms_deviation_m_per_s2"].get<double>() == b.rms_deviation_m_per_s2);
       CHECK(r["fine"]["criteria"]["contact_force_N"]["rise_min"].get<double>() == *b.contact_force_rise_min_N);
       CHECK(r["coarse"]["spread"]["rms_deviation_m_per_s2"]["tables"].get<std::size_t>() == 40);
-      // Splitting each stroke at its velocity maximum, not by the sign of
-      // each sample's acceleration, gives the laws' own split: the four
-      // laws' forces are unchanged, and 4-5-6-7's come within 1 % at 0.1 um.
+      // The criteria split each stroke at its velocity maximum (as the
+      // study's own recomputation does): the same figures for every law.
       const double split = r["fine"]["split_at_velocity_maximum"]["forces_torques_max_relative_difference"];
-      if (law == "polynomial_4567") {
-        CHECK(split <= kIssueForceRel);
-      } else {
-        CHECK(split == r["fine"]["forces_torques_max_relative_difference"].get<double>());
-      }
+      CHECK(split == r["fine"]["forces_torques_max_relative_difference"].get<double>());
+      CHECK(split <= kIssueForceRel);
     }
   }
 
@@ -240,7 +234,7 @@ TEST_CASE("study table_rounding: its tables with the spread over equally valid o
         {"cycloidal", {0.0048, -0.0307, 0.0316, 0.0020}, {0.0272, -0.0005, 0.0456, 0.0032}},
         {"modified_trapezoidal", {-0.0369, -0.0965, 0.0111, 0.0045}, {-0.0418, -0.0793, 0.0107, 0.0090}},
         {"polynomial_345", {-0.0540, -0.0705, -0.0304, 0.0023}, {-0.0230, -0.0430, 0.0051, 0.0029}},
-        {"polynomial_4567", {0.7690, 0.6703, 0.8530, 0.2715}, {2.5906, 2.3139, 2.8427, 0.2938}},
+        {"polynomial_4567", {0.7690, 0.6703, 0.8530, 0.0049}, {2.5906, 2.3139, 2.8427, 0.0137}},
         {"modified_sine", {-0.0422, -0.0719, 0.0128, 0.0037}, {-0.0254, -0.0442, -0.0079, 0.0061}},
     };
     const nlohmann::json& j = study();
@@ -266,6 +260,9 @@ TEST_CASE("study table_rounding: its tables with the spread over equally valid o
         CHECK(spread_worst_force(j["laws"][law][rounding]["spread"]) <= kIssueForceRel);
       }
     }
+    // 4-5-6-7 at 0.1 um on every table too; at 1 um its upper-dwell maximum
+    // (no split touches it) reaches 1.37 %.
+    CHECK(spread_worst_force(j["laws"]["polynomial_4567"]["fine"]["spread"]) <= kIssueForceRel);
     const nlohmann::json& mt = j["laws"]["modified_trapezoidal"]["fine"]["spread"]["rms_deviation_m_per_s2"];
     CHECK(mt["relative_max"].get<double>() - mt["relative_min"].get<double>() > 2 * kIssueRmsRel);
   }
