@@ -56,7 +56,9 @@ int main(int argc, char** argv) {
   CLI::App* montecarlo = app.add_subcommand("montecarlo", "criteria statistics over lift-error realisations");
   add_case_options(montecarlo, mc_opts.common);
   montecarlo->add_option("--samples", mc_opts.samples, "number of realisations")->required()->check(CLI::Range(1, 10000000));
-  montecarlo->add_option("--seed", mc_opts.seed, "base seed; realisation i uses a seed derived from it")->required();
+  montecarlo->add_option("--seed", mc_opts.seed, "base seed; realisation i uses a seed derived from it")
+      ->required()
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));  // as lift_error.seed
   montecarlo->add_option("--threads", mc_opts.threads, "worker threads (default: every core)")->check(CLI::Range(1, 1024));
   coscad::cli::LiftErrorCliOptions le_opts;
   CLI::App* lift_error = app.add_subcommand("lift-error", "write discrete lift-error realisations as an inspection CSV");
@@ -92,7 +94,8 @@ int main(int argc, char** argv) {
   sweep->add_option("values", sw_opts.assignment, "KEY=V1,V2,... (for example speed_rpm=1500,1700,1900)")->required();
   add_case_options(sweep, sw_opts.common);
   sweep->add_option("--samples", sw_opts.samples, "Monte Carlo realisations per point (random lift error)");
-  sweep->add_option("--seed", sw_opts.seed, "base seed of the realisations");
+  sweep->add_option("--seed", sw_opts.seed, "base seed of the realisations")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));  // as lift_error.seed
   sweep->add_option("--threads", sw_opts.threads, "worker threads (default: every core)")->check(CLI::Range(1, 1024));
   coscad::cli::ProfileCliOptions pr_opts;
   CLI::App* profile = app.add_subcommand("profile", "the cam's pitch curve and surface for manufacture (CSV, SVG)");

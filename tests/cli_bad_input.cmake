@@ -60,6 +60,10 @@ expect_failure("--samples: Value 0 not in range 1 to 10000000"
   study surge_pairs --samples 0 --json out.json)
 expect_failure("--seed: Value -3 not in range 0 to 9007199254740992"
   study table_rounding --seed -3 --json out.json)
+expect_failure("--seed: Value -3 not in range 0 to 9007199254740992"
+  montecarlo --seed -3 --samples 2 --set lift_error.mode=simulated --json out.json)
+expect_failure("--seed: Value -1 not in range 0 to 9007199254740992"
+  sweep speed_rpm=1500,1600 --samples 2 --seed -1 --set lift_error.mode=simulated --json out.json)
 expect_failure("coscad: error: program.motion: expected a law for study table_rounding"
   study table_rounding --set program.motion=table --set program.table_file=${DATA}/../../data/cases/valve_cam_0p5deg.csv --json out.json)
 expect_failure("coscad: error: --set: speed_rpm: expected a number in (0, 100000] rpm, got the text 'fast'"
