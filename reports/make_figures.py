@@ -71,6 +71,7 @@ Needs python3-matplotlib (and python3-numpy, which it pulls in) from Debian.
 """
 
 import csv
+import io
 import json
 import math
 import os
@@ -745,23 +746,9 @@ def _draw_sweep(ax, job, panel):
 
 def write_png(fig, path, fmt="png"):
     """Save fig as PNG (or SVG) at path atomically (temporary file + os.replace)."""
-    folder = os.path.dirname(path)
-    fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp", dir=folder)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            # no fsync: the rename alone keeps a half-written file from ever
-            # having the final name (fsync would cost ~0.2 s a figure here)
-            fig.savefig(f, format=fmt, dpi=DPI, metadata=PNG_METADATA if fmt == "png" else SVG_METADATA)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format=fmt, dpi=DPI, metadata=PNG_METADATA if fmt == "png" else SVG_METADATA)
+    _write_atomic(path, buffer.getvalue())
 
 
 def make_figures(root):
@@ -798,7 +785,9 @@ def make_figures(root):
 
 
 def _write_atomic(path, data):
-    """Write bytes to path through a temporary file in its folder."""
+    """Write bytes to path through a temporary file in its folder (no fsync:
+    the rename alone keeps a half-written file from ever having the final
+    name; fsync would cost about 0.2 s a figure)."""
     fd, tmp = tempfile.mkstemp(prefix="." + os.path.basename(path) + ".", suffix=".tmp",
                                dir=os.path.dirname(path))
     try:

@@ -2,6 +2,8 @@
 // cam of data/cases, and the thesis laws tabulated and rounded.
 #include <catch2/catch.hpp>
 
+#include "tests/valve_cam_truth.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -67,16 +69,7 @@ TEST_CASE("the periodic smoothing spline interpolates at SM = 0 and is C2 across
 }
 
 TEST_CASE("the CAD-like valve cam runs as a table and keeps its acceleration peak", "[table]") {
-  // The true curve of scripts/make-valve-cam-table as a program of laws.
-  ProgramSpec truth;
-  truth.lift_m = 0.25e-3;
-  truth.segments = {{SegmentKind::dwell, 60.0},
-                    {SegmentKind::rise, 90.0, "cycloidal", 0.25e-3},
-                    {SegmentKind::rise, 180.0, "polynomial_4567", 8.75e-3},
-                    {SegmentKind::fall, 270.0, "polynomial_4567", 8.75e-3},
-                    {SegmentKind::fall, 300.0, "cycloidal", 0.25e-3},
-                    {SegmentKind::dwell, 360.0}};
-  const CamProgram exact(truth);
+  const CamProgram exact(test::valve_cam_truth());
   Case c;
   apply_assignment(c, "program.motion=table");
   apply_assignment(c, std::string("program.table_file=") + COSCAD_DATA_DIR + "/cases/valve_cam_0p5deg.csv");

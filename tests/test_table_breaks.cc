@@ -3,6 +3,8 @@
 // found and honoured by the fit; smooth rounded tables find none.
 #include <catch2/catch.hpp>
 
+#include "tests/valve_cam_truth.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -225,16 +227,7 @@ TEST_CASE("smooth rounded tables find no steps", "[table][breaks]") {
 }
 
 TEST_CASE("the valve cam table finds no steps and keeps its acceleration extremes to 0.2 %", "[table][breaks]") {
-  // The true curve of scripts/make-valve-cam-table as a program of laws.
-  ProgramSpec truth;
-  truth.lift_m = 0.25e-3;
-  truth.segments = {{SegmentKind::dwell, 60.0},
-                    {SegmentKind::rise, 90.0, "cycloidal", 0.25e-3},
-                    {SegmentKind::rise, 180.0, "polynomial_4567", 8.75e-3},
-                    {SegmentKind::fall, 270.0, "polynomial_4567", 8.75e-3},
-                    {SegmentKind::fall, 300.0, "cycloidal", 0.25e-3},
-                    {SegmentKind::dwell, 360.0}};
-  const CamProgram exact(truth);
+  const CamProgram exact(test::valve_cam_truth());
   const LiftTable t = read_lift_table_file(std::string(COSCAD_DATA_DIR) + "/cases/valve_cam_0p5deg.csv", "program.table_file");
   const TableCurve c(t, true, 0.0, 360.0, std::nullopt, std::nullopt, std::nullopt);
   CHECK(c.summary().breaks.empty());
