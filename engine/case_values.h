@@ -69,7 +69,7 @@ inline const NameTable<Analysis>& analysis_names() {
 }
 inline const NameTable<SegmentKind>& segment_kind_names() {
   static const NameTable<SegmentKind> t = {
-      {SegmentKind::dwell, "dwell"}, {SegmentKind::rise, "rise"}, {SegmentKind::fall, "return"}};
+      {SegmentKind::dwell, "dwell"}, {SegmentKind::rise, "rise"}, {SegmentKind::return_, "return"}};
   return t;
 }
 inline const NameTable<SpringDampingSplit>& damping_split_names() {

@@ -44,7 +44,7 @@ CamGeometryReport analyse_cam_geometry_exhaustive(const CamGeometry& g, const Li
     const SegmentKind kind = program.segments()[program.segment_index(theta)].kind;
     const double phi = pressure_angle(g, l) * to_deg;
     if (kind == SegmentKind::rise) keep_max(r.rise_pressure_max_deg, phi, angle);
-    if (kind == SegmentKind::fall) keep_min(r.return_pressure_min_deg, phi, angle);
+    if (kind == SegmentKind::return_) keep_min(r.return_pressure_min_deg, phi, angle);
     const double rho = pitch_curvature_radius(g, l);
     if (!std::isfinite(rho)) continue;
     if (rho > 0.0) {
@@ -333,7 +333,7 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
       const SegmentKind kind = segments[program.segment_index(theta)].kind;
       const PitchPoint pp = pitch_point(g, l);
       if (kind == SegmentKind::rise) s.f[kRisePressure][i] = -(pp.p / pp.y);
-      if (kind == SegmentKind::fall) s.f[kReturnPressure][i] = pp.p / pp.y;
+      if (kind == SegmentKind::return_) s.f[kReturnPressure][i] = pp.p / pp.y;
       const double rho = pp.radius;
       if (std::isfinite(rho)) {
         if (rho > 0.0) {
@@ -501,7 +501,7 @@ CamGeometryReport analyse_cam_geometry(const CamGeometry& g, const LiftProfile& 
       const SegmentKind kind = segments[program.segment_index(theta)].kind;
       const double phi = pressure_angle(g, l) * to_deg;
       if (kind == SegmentKind::rise) keep_max(r.rise_pressure_max_deg, phi, angle);
-      if (kind == SegmentKind::fall) keep_min(r.return_pressure_min_deg, phi, angle);
+      if (kind == SegmentKind::return_) keep_min(r.return_pressure_min_deg, phi, angle);
     }
     const double rho = pitch_curvature_radius(g, l);
     if (!std::isfinite(rho)) continue;

@@ -18,7 +18,7 @@ const char* segment_kind_name(SegmentKind kind) {
   switch (kind) {
     case SegmentKind::dwell: return "dwell";
     case SegmentKind::rise: return "rise";
-    case SegmentKind::fall: return "return";
+    case SegmentKind::return_: return "return";
   }
   return "?";
 }
@@ -181,12 +181,12 @@ void CamProgram::add_segments_from_table(const ProgramSpec& spec) {
       if ((direction > 0 && s[k] >= s[extreme]) || (direction < 0 && s[k] <= s[extreme])) {
         extreme = k;
       } else if (std::abs(s[k] - s[extreme]) > tol) {
-        add(direction > 0 ? SegmentKind::rise : SegmentKind::fall, extreme);
+        add(direction > 0 ? SegmentKind::rise : SegmentKind::return_, extreme);
         direction = -direction;
         extreme = k;
       }
     }
-    add(direction >= 0 ? SegmentKind::rise : SegmentKind::fall, b);
+    add(direction >= 0 ? SegmentKind::rise : SegmentKind::return_, b);
   };
   std::size_t at = 0;
   for (const auto& [i, j] : dwells) {

@@ -20,7 +20,10 @@
 
 namespace coscad {
 
-enum class SegmentKind { dwell, rise, fall };
+// The stroke down is "return" in case files, JSON and the docs, and
+// return_ here (return is a keyword); fall is its old name, kept for code
+// written against it.
+enum class SegmentKind { dwell, rise, return_, fall [[deprecated("use SegmentKind::return_")]] = return_ };
 
 // "dwell", "rise", "return".
 const char* segment_kind_name(SegmentKind kind);

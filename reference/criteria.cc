@@ -43,7 +43,7 @@ std::optional<double> peak_deviation(const SegmentKindStats& s) {
 Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram& program,
                           double omega) {
   Criteria c;
-  SegmentKindStats rise, fall;
+  SegmentKindStats rise, ret;
   Extremum upper_dwell;
   double sum_sq = 0.0, speed_dev = 0.0;
   ExtremumAt force, stress, margin;
@@ -77,7 +77,7 @@ Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram&
       if (program.is_upper_dwell(s.segment)) upper_dwell.add(s.contact_force_N);
       continue;
     }
-    SegmentKindStats& k = seg.kind == SegmentKind::rise ? rise : fall;
+    SegmentKindStats& k = seg.kind == SegmentKind::rise ? rise : ret;
     k.actual.add(s.follower_accel_m_per_s2);
     k.theoretical.add(s.theoretical_accel_m_per_s2);
     k.torque.add(s.cam_torque_N_m);
@@ -94,16 +94,16 @@ Criteria compute_criteria(std::span<const SystemSample> cycle, const CamProgram&
   if (!cycle.empty()) c.rms_deviation_m_per_s2 = std::sqrt(sum_sq / cycle.size());
   c.speed_variation_pct = 100.0 * speed_dev / omega;
   c.peak_deviation_rise_m_per_s2 = peak_deviation(rise);
-  c.peak_deviation_return_m_per_s2 = peak_deviation(fall);
+  c.peak_deviation_return_m_per_s2 = peak_deviation(ret);
   c.contact_force_rise_max_N = rise.force_positive_accel.hi;
   c.contact_force_rise_min_N = rise.force_negative_accel.lo;
   c.contact_force_upper_dwell_max_N = upper_dwell.hi;
-  c.contact_force_return_max_N = fall.force_positive_accel.hi;
-  c.contact_force_return_min_N = fall.force_negative_accel.lo;
+  c.contact_force_return_max_N = ret.force_positive_accel.hi;
+  c.contact_force_return_min_N = ret.force_negative_accel.lo;
   c.cam_torque_rise_max_N_m = rise.torque.hi;
-  c.cam_torque_return_min_N_m = fall.torque.lo;
+  c.cam_torque_return_min_N_m = ret.torque.lo;
   c.jump_rise = rise.jump;
-  c.jump_return = fall.jump;
+  c.jump_return = ret.jump;
   c.contact_force_max_N = force.hi;
   c.contact_force_min_N = force.lo;
   c.contact_stress_max_Pa = stress.hi;

@@ -10,7 +10,7 @@ ProgramSpec default_program() {
       {SegmentKind::dwell, 30.0, "", 0.0},
       {SegmentKind::rise, 150.0, "", 0.0},
       {SegmentKind::dwell, 210.0, "", 0.0},
-      {SegmentKind::fall, 330.0, "", 0.0},
+      {SegmentKind::return_, 330.0, "", 0.0},
       {SegmentKind::dwell, 360.0, "", 0.0},
   };
   return p;

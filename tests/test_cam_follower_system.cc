@@ -91,14 +91,14 @@ TEST_CASE("D-R-R-D and R-R-R programs run and omit criteria with no segment", "[
   Case c;
   c.model.program.motion = "modified_sine";
   c.model.program.segments = {{SegmentKind::dwell, 60, "", 0}, {SegmentKind::rise, 180, "", 0},
-                              {SegmentKind::fall, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}};
+                              {SegmentKind::return_, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}};
   const SimulationResult r = simulate_case(c);
   CHECK_FALSE(r.criteria.contact_force_upper_dwell_max_N.has_value());
   CHECK(r.criteria.contact_force_rise_max_N.has_value());
   CHECK(r.criteria.cam_torque_return_min_N_m.has_value());
 
-  c.model.program.segments = {{SegmentKind::rise, 120, "", 0}, {SegmentKind::fall, 240, "", 0.0127},
-                              {SegmentKind::fall, 360, "", 0.0127}};
+  c.model.program.segments = {{SegmentKind::rise, 120, "", 0}, {SegmentKind::return_, 240, "", 0.0127},
+                              {SegmentKind::return_, 360, "", 0.0127}};
   c.model.program.motion = "cycloidal";
   const SimulationResult rrr = simulate_case(c);
   CHECK_FALSE(rrr.criteria.contact_force_upper_dwell_max_N.has_value());

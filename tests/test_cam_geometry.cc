@@ -246,13 +246,13 @@ std::vector<SegmentSpec> program_shape(int shape) {
   switch (shape) {
     case 1:  // D-R-R-D
       return {{SegmentKind::dwell, 60, "", 0}, {SegmentKind::rise, 180, "", 0},
-              {SegmentKind::fall, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}};
+              {SegmentKind::return_, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}};
     case 2:  // R-R-R
-      return {{SegmentKind::rise, 120, "", 0}, {SegmentKind::fall, 240, "modified_sine", 0.0127},
-              {SegmentKind::fall, 360, "polynomial_345", 0.0127}};
+      return {{SegmentKind::rise, 120, "", 0}, {SegmentKind::return_, 240, "modified_sine", 0.0127},
+              {SegmentKind::return_, 360, "polynomial_345", 0.0127}};
     default:  // D-R-D-R-D, the thesis's
       return {{SegmentKind::dwell, 30, "", 0}, {SegmentKind::rise, 150, "", 0}, {SegmentKind::dwell, 210, "", 0},
-              {SegmentKind::fall, 330, "", 0}, {SegmentKind::dwell, 360, "", 0}};
+              {SegmentKind::return_, 330, "", 0}, {SegmentKind::dwell, 360, "", 0}};
   }
 }
 
@@ -386,7 +386,7 @@ TEST_CASE("the fast scan finds the exhaustive scan's points: random cams", "[geo
       double weights[5], total = 0.0;
       for (double& w : weights) total += (w = 0.05 + unit(rng));
       double end = 0.0;
-      const SegmentKind kinds[5] = {SegmentKind::dwell, SegmentKind::rise, SegmentKind::dwell, SegmentKind::fall,
+      const SegmentKind kinds[5] = {SegmentKind::dwell, SegmentKind::rise, SegmentKind::dwell, SegmentKind::return_,
                                     SegmentKind::dwell};
       c.model.program.segments.clear();
       for (int q = 0; q < 5; ++q) {

@@ -55,10 +55,10 @@ TEST_CASE("segment ends join continuously for every program shape", "[program]")
       default_program(),
       // D-R-R-D: no upper dwell.
       spec({{SegmentKind::dwell, 60, "", 0}, {SegmentKind::rise, 180, "", 0},
-            {SegmentKind::fall, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}}),
+            {SegmentKind::return_, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}}),
       // R-R-R: rise, then two returns of half the lift with different motions.
-      spec({{SegmentKind::rise, 120, "", 0}, {SegmentKind::fall, 240, "modified_sine", 0.0127},
-            {SegmentKind::fall, 360, "polynomial_345", 0.0127}}),
+      spec({{SegmentKind::rise, 120, "", 0}, {SegmentKind::return_, 240, "modified_sine", 0.0127},
+            {SegmentKind::return_, 360, "polynomial_345", 0.0127}}),
   };
   for (const ProgramSpec& ps : programs) {
     const CamProgram p(ps);
@@ -73,30 +73,30 @@ TEST_CASE("segment ends join continuously for every program shape", "[program]")
 
 TEST_CASE("D-R-R-D has no upper dwell and R-R-R reaches its levels", "[program]") {
   const CamProgram drrd(spec({{SegmentKind::dwell, 60, "", 0}, {SegmentKind::rise, 180, "", 0},
-                              {SegmentKind::fall, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}}));
+                              {SegmentKind::return_, 300, "", 0}, {SegmentKind::dwell, 360, "", 0}}));
   for (std::size_t i = 0; i < drrd.segments().size(); ++i) CHECK_FALSE(drrd.is_upper_dwell(i));
   CHECK(drrd.max_level_m() == 0.0254);
-  const CamProgram rrr(spec({{SegmentKind::rise, 120, "", 0}, {SegmentKind::fall, 240, "", 0.0127},
-                             {SegmentKind::fall, 360, "", 0.0127}}));
+  const CamProgram rrr(spec({{SegmentKind::rise, 120, "", 0}, {SegmentKind::return_, 240, "", 0.0127},
+                             {SegmentKind::return_, 360, "", 0.0127}}));
   CHECK(rrr.at(240 * kDeg).s == Approx(0.0127).margin(kJoinAtol));
 }
 
 TEST_CASE("programs that do not cover 0-360 degrees or do not close are rejected", "[program][input]") {
   REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::dwell, 30, "", 0}, {SegmentKind::rise, 150, "", 0},
-                                        {SegmentKind::fall, 330, "", 0}})),
+                                        {SegmentKind::return_, 330, "", 0}})),
                       "program.segment: expected segments covering 0-360 deg (last end_deg = 360), "
                       "got last end_deg = 330");
   REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::dwell, 30, "", 0}, {SegmentKind::rise, 20, "", 0},
-                                        {SegmentKind::fall, 360, "", 0}})),
+                                        {SegmentKind::return_, 360, "", 0}})),
                       "program.segment[2].end_deg: expected an angle in (30, 360] deg (after the "
                       "previous end), got 20");
   REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::rise, 180, "", 0}, {SegmentKind::dwell, 360, "", 0}})),
                       "program.segment: expected a closed program (total rise = total return), got "
                       "final lift 0.0254 m");
-  REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::fall, 180, "", 0}, {SegmentKind::rise, 360, "", 0}})),
+  REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::return_, 180, "", 0}, {SegmentKind::rise, 360, "", 0}})),
                       Catch::Contains("program.segment[1]: expected a lift that stays at or above the base "
                                       "circle (s >= 0 m), got s = -0.0254 m at its end"));
-  REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::rise, 180, "", 0}, {SegmentKind::fall, 360, "", 0}}, "cubic")),
+  REQUIRE_THROWS_WITH(CamProgram(spec({{SegmentKind::rise, 180, "", 0}, {SegmentKind::return_, 360, "", 0}}, "cubic")),
                       Catch::Contains("program.segment[1].motion: expected one of") &&
                           Catch::Contains("got 'cubic'"));
 }

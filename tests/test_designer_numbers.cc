@@ -108,7 +108,7 @@ TEST_CASE("theory's SVAJ per segment is the cycloidal law's closed form", "[desi
   // The return mirrors it: its velocity is negative, the jerk's minimum at
   // its start (the one-sided value, not the dwell's 0).
   const SegmentExtrema& ret = e[3];
-  CHECK(ret.kind == SegmentKind::fall);
+  CHECK(ret.kind == SegmentKind::return_);
   CHECK(ret.velocity_m_per_s.min.value == Approx(-v).epsilon(kRoundingRtol));
   CHECK(ret.velocity_m_per_s.max.value == 0.0);
   CHECK(ret.jerk_m_per_s3.min.value == Approx(-j).epsilon(kRoundingRtol));

@@ -45,7 +45,7 @@ TEST_CASE("basic cycloidal cam at 2200 rpm leaves the cam on the return", "[flig
   for (const Flight& f : r.flights) {
     CHECK(f.landed);
     CHECK_FALSE(f.wraps);
-    CHECK(segments[f.lift_off_segment].kind == SegmentKind::fall);
+    CHECK(segments[f.lift_off_segment].kind == SegmentKind::return_);
     CHECK(f.recontact_time_s > f.lift_off_time_s);
     const double span = std::fmod(f.recontact_drive_angle_deg - f.lift_off_drive_angle_deg + 360.0, 360.0);
     CHECK(std::abs(span - f.duration_deg) < kSameInstantDeg);

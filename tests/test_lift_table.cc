@@ -228,7 +228,7 @@ TEST_CASE("a whole-cam table finds its dwells, rises and returns", "[table][prog
   REQUIRE(p.segments().size() == 4);
   CHECK(p.segments()[0].kind == SegmentKind::dwell);
   CHECK(p.segments()[1].kind == SegmentKind::rise);
-  CHECK(p.segments()[2].kind == SegmentKind::fall);
+  CHECK(p.segments()[2].kind == SegmentKind::return_);
   CHECK(p.segments()[3].kind == SegmentKind::dwell);
   // The dwell ends where the ramp has risen by three roundings (3 um): the
   // cycloidal ramp reaches that 2.9 deg after 60.
@@ -313,7 +313,7 @@ TEST_CASE("a whole-cam table program refuses a segment's own motion, travel or t
       std::make_shared<const LiftTable>(read_lift_table_file(c.files.program_table, "program.table_file"));
   c.model.program.segments = {{SegmentKind::dwell, 60.0},
                               {SegmentKind::rise, 180.0, "cycloidal"},
-                              {SegmentKind::fall, 300.0},
+                              {SegmentKind::return_, 300.0},
                               {SegmentKind::dwell, 360.0}};
   c.program_segments_given = true;
   CHECK_THROWS_WITH(CamProgram(c.model.program),

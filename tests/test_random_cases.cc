@@ -37,9 +37,9 @@ std::vector<SegmentSpec> shape(int which) {
     return s;
   };
   switch (which) {
-    case 0: return {seg(K::dwell, 30), seg(K::rise, 150), seg(K::dwell, 210), seg(K::fall, 330), seg(K::dwell, 360)};
-    case 1: return {seg(K::dwell, 60), seg(K::rise, 180), seg(K::fall, 300), seg(K::dwell, 360)};  // D-R-R-D
-    default: return {seg(K::rise, 180), seg(K::fall, 360)};                                          // R-R
+    case 0: return {seg(K::dwell, 30), seg(K::rise, 150), seg(K::dwell, 210), seg(K::return_, 330), seg(K::dwell, 360)};
+    case 1: return {seg(K::dwell, 60), seg(K::rise, 180), seg(K::return_, 300), seg(K::dwell, 360)};  // D-R-R-D
+    default: return {seg(K::rise, 180), seg(K::return_, 360)};                                          // R-R
   }
 }
 

@@ -13,8 +13,8 @@ inline ProgramSpec valve_cam_truth() {
   truth.segments = {{SegmentKind::dwell, 60.0},
                     {SegmentKind::rise, 90.0, "cycloidal", 0.25e-3},
                     {SegmentKind::rise, 180.0, "polynomial_4567", 8.75e-3},
-                    {SegmentKind::fall, 270.0, "polynomial_4567", 8.75e-3},
-                    {SegmentKind::fall, 300.0, "cycloidal", 0.25e-3},
+                    {SegmentKind::return_, 270.0, "polynomial_4567", 8.75e-3},
+                    {SegmentKind::return_, 300.0, "cycloidal", 0.25e-3},
                     {SegmentKind::dwell, 360.0}};
   return truth;
 }
