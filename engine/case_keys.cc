@@ -131,7 +131,25 @@ const std::vector<KeyDef>& registry() {
     k.push_back(optional_number("program.table_smoothing", "(dimensionless chi-square bound of the table fit)",
                                 {0.0, 1e9, false, false}, "SM",
                                 [](Case& c) -> std::optional<double>& { return c.model.program.table_smoothing; },
-                                "the number of table rows N for a periodic fit, 4 N for a stroke fitted from rest to rest"));
+                                "the number of table rows N for a periodic fit, 4 N for a stroke fitted from rest to rest (2 N with program.table_fit = quintic)"));
+    {
+      KeyDef d{"program.table_fit", Type::text,
+               "the spline the table is fitted with: cubic (Reinsch, least Int S''^2, the thesis's; also when unset, "
+               "and the JSON echo leaves it out then) or quintic (least Int S'''^2, the jerk: for tables of smooth "
+               "laws, strokes fitted from rest to rest; default SM 2 N)",
+               {}, names_of(table_spline_names()), "", {}, {}};
+      d.set = [](Case& c, const CaseValue& v) {
+        c.model.program.table_fit = value_of(table_spline_names(), "program.table_fit", std::get<std::string>(v));
+      };
+      // The default is written as unset: a case echo without it is the same run.
+      d.empty_means_unset = true;
+      d.get = [](const Case& c) -> CaseValue {
+        return c.model.program.table_fit == TableSpline::cubic
+                   ? std::string()
+                   : std::string(name_of(table_spline_names(), c.model.program.table_fit));
+      };
+      k.push_back(d);
+    }
     {
       KeyDef d{"program.table_breaks_deg", Type::number_list,
                "(cam angles in deg, increasing, where the table's acceleration steps: the fit keeps lift and slope continuous there)",

@@ -63,6 +63,10 @@ inline const NameTable<LiftErrorMode>& lift_error_mode_names() {
                                              {LiftErrorMode::inspection_sampled, "inspection_sampled"}};
   return t;
 }
+inline const NameTable<TableSpline>& table_spline_names() {
+  static const NameTable<TableSpline> t = {{TableSpline::cubic, "cubic"}, {TableSpline::quintic, "quintic"}};
+  return t;
+}
 inline const NameTable<Analysis>& analysis_names() {
   static const NameTable<Analysis> t = {{Analysis::dynamic, "dynamic"}, {Analysis::kinematic, "kinematic"}};
   return t;

@@ -201,6 +201,7 @@ nlohmann::json table_fits_to_json(const std::vector<TableFitSummary>& fits) {
                  {"rounding_m", f.rounding_m},
                  {"rounding_source", f.rounding_stated ? "program.table_rounding_m" : "decimals of the table"},
                  {"dy_m", f.dy_m},
+                 {"spline", table_spline_name(f.spline)},
                  {"smoothing", f.smoothing},
                  {"smoothing_source", sm_source},
                  {"max_deviation_m", f.max_deviation_m},

@@ -251,7 +251,8 @@ bool CamProgram::fit_table_stretches(const ProgramSpec& spec) {
     try {
       const std::vector<double> breaks = breaks_within(spec.table_breaks_deg, start, segs[j].end_deg);
       curve = std::make_shared<const TableCurve>(t, false, start, segs[j].end_deg, spec.table_rounding_m,
-                                                 spec.table_smoothing, before, after, breaks);
+                                                 spec.table_smoothing, before, after, breaks, "program.table_breaks_deg",
+                                                 spec.table_fit);
     } catch (const InputError& e) {
       throw InputError("program.segment[" + std::to_string(i + 1) + "]: " + e.what());
     }
@@ -309,6 +310,12 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
     // those of its stretch (one inside a dwell is refused there).
     const bool periodic_fit = spec.segments.size() < 2 || (spec.segments.front().kind != SegmentKind::dwell &&
                                                            spec.segments.back().kind != SegmentKind::dwell);
+    if (periodic_fit && spec.table_fit == TableSpline::quintic) {
+      throw_input_error("program.table_fit",
+                        "cubic for a whole-cam table fitted over the whole cam (its segments found, or none of them a "
+                        "dwell); the quintic fit is for strokes fitted from rest to rest: give segments with dwells",
+                        "quintic");
+    }
     tables_.push_back(std::make_shared<const TableCurve>(*spec.table, true, 0.0, 360.0, spec.table_rounding_m,
                                                          spec.table_smoothing, std::nullopt, std::nullopt,
                                                          periodic_fit ? std::span<const double>(spec.table_breaks_deg)
@@ -368,7 +375,8 @@ CamProgram::CamProgram(const ProgramSpec& spec) {
         seg.table = std::make_shared<const TableCurve>(*s.table, false, start_deg, s.end_deg, spec.table_rounding_m,
                                                        s.table_smoothing ? s.table_smoothing : spec.table_smoothing, level,
                                                        std::nullopt, breaks,
-                                                       own ? key + ".table_breaks_deg" : "program.table_breaks_deg");
+                                                       own ? key + ".table_breaks_deg" : "program.table_breaks_deg",
+                                                       spec.table_fit);
       } catch (const InputError& e) {
         throw InputError(key + ": " + e.what());
       }

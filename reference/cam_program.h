@@ -17,6 +17,7 @@
 #include "reference/lift.h"
 #include "reference/motion/closed_forms.h"
 #include "reference/motion/motion_law.h"
+#include "reference/table_spline.h"
 
 namespace coscad {
 
@@ -61,6 +62,7 @@ struct ProgramSpec {
   std::optional<double> table_smoothing;   // SM; unset: the number of rows
   std::optional<double> table_rounding_m;  // q; unset: read off the decimals
   std::vector<double> table_breaks_deg;    // given acceleration steps of the table(s), deg
+  TableSpline table_fit = TableSpline::cubic;  // the rest-to-rest fits' spline
 };
 
 struct Segment {

@@ -26,6 +26,8 @@ std::string row_at(const LiftTable& t, std::size_t i) {
 }
 }  // namespace
 
+const char* table_spline_name(TableSpline s) { return s == TableSpline::quintic ? "quintic" : "cubic"; }
+
 namespace {
 std::atomic<std::size_t> fits_made{0};
 }  // namespace
@@ -35,8 +37,14 @@ std::size_t table_fit_count() { return fits_made.load(std::memory_order_relaxed)
 TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, double end_deg,
                        std::optional<double> rounding_m, std::optional<double> smoothing,
                        std::optional<double> start_level_m, std::optional<double> end_level_m,
-                       std::span<const double> breaks_deg, const std::string& breaks_key) {
+                       std::span<const double> breaks_deg, const std::string& breaks_key, TableSpline spline) {
   fits_made.fetch_add(1, std::memory_order_relaxed);
+  if (periodic && spline == TableSpline::quintic) {
+    throw_input_error("program.table_fit", "cubic for " + t.source +
+                      " fitted over the whole cam (the quintic fit is for strokes fitted from rest to rest: a program "
+                      "with dwells)", "quintic");
+  }
+  summary_.spline = spline;
   const std::size_t rows = t.angle_deg.size();
   if (rows < kMinTableRows) {
     throw_input_error(t.source, "at least " + std::to_string(kMinTableRows) + " data lines of cam angle and lift",
@@ -119,7 +127,7 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
   }
   summary_.points = x.size();
   summary_.rows = periodic ? rows : used.size();
-  summary_.smoothing_per_point = periodic ? 1.0 : 4.0;
+  summary_.smoothing_per_point = periodic ? 1.0 : spline == TableSpline::quintic ? 2.0 : 4.0;
   const std::vector<double> y_table = y;
   fit_steps(y, breaks_deg, breaks_key, periodic, start_deg, end_deg, x);
   // Default SM: N for the periodic fit (the chi-square of the rounding);
@@ -127,7 +135,9 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
   // fit would round: what is left to smooth is the rounding ripple inside,
   // which excites the follower's residual vibration (the RMS deviation
   // measured 1.04-1.36 times the closed form's at N, 1.00-1.11 at 4 N, for
-  // the five C2 laws at 0.5 and 1 deg; docs/lift-tables.md).
+  // the five C2 laws at 0.5 and 1 deg; docs/lift-tables.md). The quintic's
+  // 2 N: its bias at 0.1 um is smaller there than at 4 N and its spread over
+  // equally valid tables half a point either way (docs/lift-tables.md).
   const double rows_sm = static_cast<double>(x.size()) * summary_.smoothing_per_point;
   summary_.smoothing = smoothing ? *smoothing : rows_sm;
   summary_.smoothing_default = !smoothing.has_value();
@@ -140,8 +150,10 @@ TableCurve::TableCurve(const LiftTable& t, bool periodic, double start_deg, doub
     // law's rest with S, S', S'' continuous (docs/lift-tables.md, "Segment
     // ends"). The start is where the program is; the end is the table's.
     const double end_level = end_level_m ? *end_level_m : y.back();
-    spline_ = SmoothingSpline::fit_at_rest(x, y, dy, summary_.smoothing, start_level_m ? *start_level_m : y.front(),
-                                           end_level);
+    const double start_level = start_level_m ? *start_level_m : y.front();
+    spline_ = spline == TableSpline::quintic
+                  ? SmoothingSpline::fit_quintic_at_rest(x, y, dy, summary_.smoothing, start_level, end_level)
+                  : SmoothingSpline::fit_at_rest(x, y, dy, summary_.smoothing, start_level, end_level);
   }
   double sum2 = 0.0;
   for (std::size_t k = 0; k < used.size(); ++k) {
@@ -173,6 +185,7 @@ LiftValues TableCurve::at(double theta) const {
 }
 
 LiftValues TableCurve::spline_values(double theta, const SplineValue& v) const {
+  if (spline_->degree() != 3) return {v.s, v.ds, v.d2s, spline_->third_derivative(theta)};
   // d3s: 6 d_i of the interval (0 beyond the ends, where the curve is a line or at rest).
   const auto k = spline_->knots();
   double w = theta;

@@ -25,6 +25,7 @@
 #include "reference/lift.h"
 #include "reference/smoothing_spline.h"
 #include "reference/table_breaks.h"
+#include "reference/table_spline.h"
 
 namespace coscad {
 
@@ -56,7 +57,8 @@ struct TableFitSummary {
   double dy_m = 0.0;           // q / sqrt(12)
   double smoothing = 0.0;      // SM
   bool smoothing_default = true;
-  double smoothing_per_point = 1.0;  // the default's SM / N: 1 periodic, 4 rest to rest
+  double smoothing_per_point = 1.0;  // the default's SM / N: 1 periodic, 4 rest to rest (2 quintic)
+  TableSpline spline = TableSpline::cubic;
   // Steps the fit honours (continuous lift and slope, the step in S''), and
   // steps the rows show that the smooth fit rounds away (with their size).
   std::vector<TableStep> breaks;
@@ -83,9 +85,10 @@ class TableCurve {
   TableCurve(const LiftTable& table, bool periodic, double start_deg, double end_deg,
              std::optional<double> rounding_m, std::optional<double> smoothing,
              std::optional<double> start_level_m, std::optional<double> end_level_m = std::nullopt,
-             std::span<const double> breaks_deg = {}, const std::string& breaks_key = "program.table_breaks_deg");
+             std::span<const double> breaks_deg = {}, const std::string& breaks_key = "program.table_breaks_deg",
+             TableSpline spline = TableSpline::cubic);
 
-  LiftValues at(double theta_rad) const;  // d3s from the cubic's d
+  LiftValues at(double theta_rad) const;  // d3s from the spline's own S'''
   const TableFitSummary& summary() const { return summary_; }
   // The fitted lift at the table's rows (the segment finder reads these).
   const std::vector<double>& knot_angles_deg() const { return knot_deg_; }

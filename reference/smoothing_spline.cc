@@ -262,9 +262,29 @@ SplineValue SmoothingSpline::at(double x) const {
   const std::size_t i =
       static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin()) - 1;
   const double t = x - x_[i];
+  if (!e_.empty()) {
+    return {a_[i] + t * (b_[i] + t * (c_[i] + t * (d_[i] + t * (e_[i] + t * f_[i])))),
+            b_[i] + t * (2.0 * c_[i] + t * (3.0 * d_[i] + t * (4.0 * e_[i] + t * 5.0 * f_[i]))),
+            2.0 * c_[i] + t * (6.0 * d_[i] + t * (12.0 * e_[i] + t * 20.0 * f_[i]))};
+  }
   return {a_[i] + t * (b_[i] + t * (c_[i] + t * d_[i])),
           b_[i] + t * (2.0 * c_[i] + 3.0 * t * d_[i]),
           2.0 * c_[i] + 6.0 * t * d_[i]};
+}
+
+double SmoothingSpline::third_derivative(double x) const {
+  if (period_ > 0.0) {
+    x -= period_ * std::floor((x - x_.front()) / period_);
+    if (x >= x_.back()) x -= period_;
+    if (x < x_.front()) x = x_.front();
+  }
+  if (!(x >= x_.front())) return 0.0;
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin()) - 1;
+  if (i + 1 >= x_.size()) return 0.0;
+  const double t = x - x_[i];
+  if (e_.empty()) return 6.0 * d_[i];
+  return 6.0 * d_[i] + t * (24.0 * e_[i] + t * 60.0 * f_[i]);
 }
 
 }  // namespace coscad

@@ -115,6 +115,17 @@ class SmoothingSpline {
                                      std::span<const double> dy, double sm, double start_level,
                                      double end_level);
 
+  // The quintic rest-to-rest fit (docs/lift-tables.md, "The quintic fit"):
+  // as fit_at_rest, but the smoothest quintic spline in the sense of least
+  // Int S'''^2 (the jerk), on the quintic B-splines of the knots with
+  // clamped ends: S, S', S'' continuous at rest at both ends, S''' and
+  // S'''' free there, C4 inside. SM, the levels and the limits as for
+  // fit_at_rest; p() is 2 lambda of chi2 + lambda Int S'''^2. e() and f()
+  // then hold the quartic and quintic coefficients.
+  static SmoothingSpline fit_quintic_at_rest(std::span<const double> x, std::span<const double> y,
+                                             std::span<const double> dy, double sm, double start_level,
+                                             double end_level);
+
   // Value and first two derivatives at any finite x (linear beyond the ends);
   // throws InputError for a non-finite x.
   SplineValue at(double x) const;
@@ -127,6 +138,14 @@ class SmoothingSpline {
   std::span<const double> b() const { return b_; }
   std::span<const double> c() const { return c_; }
   std::span<const double> d() const { return d_; }
+  // The quintic's further coefficients, S_i(x) = ... + e_i t^4 + f_i t^5
+  // (empty for the cubic fits).
+  std::span<const double> e() const { return e_; }
+  std::span<const double> f() const { return f_; }
+  int degree() const { return e_.empty() ? 3 : 5; }
+  // S'''(x): 6 d_i for a cubic, of the interval's quintic otherwise; 0
+  // beyond the ends.
+  double third_derivative(double x) const;
 
   double period() const { return period_; }  // 0: not periodic
   double smoothing_bound() const { return sm_; }  // SM
@@ -139,7 +158,7 @@ class SmoothingSpline {
  private:
   SmoothingSpline() = default;
 
-  std::vector<double> x_, a_, b_, c_, d_;
+  std::vector<double> x_, a_, b_, c_, d_, e_, f_;
   double period_ = 0.0;
   double sm_ = 0.0;
   double constraint_sum_ = 0.0;

@@ -1646,3 +1646,61 @@ TEST_CASE("the envelope LDL^T solver solves M z = r and gives w^T M^-1 w on band
   CHECK(m.pivots()[1] == -3.0);
   CHECK_THROWS_AS(EnvelopeProfile(std::vector<std::size_t>{0, 2}), std::invalid_argument);
 }
+
+// The quintic rest-to-rest fit (SmoothingSpline::fit_quintic_at_rest).
+TEST_CASE("quintic rest fit: at rest at both ends, C4 inside, the bound met, and 3-4-5 as its smooth limit",
+          "[spline][quintic]") {
+  // Rows of a 3-4-5 rise from 0 to 1 over [0, 2] with a ripple of +-1e-3 (sd 5.8e-4), dy 4e-4.
+  const std::size_t n = 60;
+  std::vector<double> x(n + 1), y(n + 1), dy(n + 1, 4e-4);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1e-3, 1e-3);
+  const auto law = [](double t) { const double v = t / 2.0; return v * v * v * (10.0 - 15.0 * v + 6.0 * v * v); };
+  for (std::size_t i = 0; i <= n; ++i) {
+    x[i] = 2.0 * static_cast<double>(i) / static_cast<double>(n);
+    y[i] = law(x[i]) + (i > 0 && i < n ? u(rng) : 0.0);
+  }
+  const double sm = static_cast<double>(n + 1);
+  const SmoothingSpline s = SmoothingSpline::fit_quintic_at_rest(x, y, dy, sm, 0.0, 1.0);
+  REQUIRE(s.degree() == 5);
+  CHECK(s.constraint_sum() == Approx(sm).epsilon(1e-9));
+  // At rest at both ends to the bit, and held beyond them.
+  CHECK(s.at(0.0).s == 0.0);
+  CHECK(s.at(0.0).ds == 0.0);
+  CHECK(s.at(0.0).d2s == 0.0);
+  CHECK(std::abs(s.at(2.0).s - 1.0) <= 1e-12);
+  CHECK(std::abs(s.at(2.0).ds) <= 1e-9);
+  CHECK(std::abs(s.at(2.0).d2s) <= 1e-7);
+  CHECK(s.at(-1.0).s == 0.0);
+  CHECK(s.at(3.0).s == 1.0);
+  // C4 at every interior knot: the quintic pieces on either side agree in
+  // S..S'''' (the Taylor coefficients a..e of the right piece against the
+  // left piece's derivatives at its right end).
+  const auto a = s.a(), b = s.b(), c = s.c(), d = s.d(), e = s.e(), f = s.f();
+  double worst = 0.0;
+  for (std::size_t i = 1; i < n; ++i) {
+    const double h = x[i] - x[i - 1];
+    const std::size_t k = i - 1;
+    const double s0 = a[k] + h * (b[k] + h * (c[k] + h * (d[k] + h * (e[k] + h * f[k]))));
+    const double s1 = b[k] + h * (2 * c[k] + h * (3 * d[k] + h * (4 * e[k] + h * 5 * f[k])));
+    const double s2 = 2 * c[k] + h * (6 * d[k] + h * (12 * e[k] + h * 20 * f[k]));
+    const double s3 = 6 * d[k] + h * (24 * e[k] + h * 60 * f[k]);
+    const double s4 = 24 * e[k] + h * 120 * f[k];
+    worst = std::max({worst, std::abs(s0 - a[i]), std::abs(s1 - b[i]), std::abs(s2 - 2 * c[i]) * 1e-1,
+                      std::abs(s3 - 6 * d[i]) * 1e-2, std::abs(s4 - 24 * e[i]) * 1e-3});
+  }
+  CHECK(worst <= 1e-8);
+  // A bound above the smooth limit's chi-square: the least Int S'''^2 curve
+  // from rest to rest, which is the 3-4-5 polynomial.
+  std::vector<double> exact(n + 1);
+  for (std::size_t i = 0; i <= n; ++i) exact[i] = law(x[i]);
+  const SmoothingSpline limit = SmoothingSpline::fit_quintic_at_rest(x, exact, dy, 1e6, 0.0, 1.0);
+  for (double t = 0.0; t <= 2.0; t += 0.01) {
+    CHECK(std::abs(limit.at(t).s - law(t)) <= 1e-9);
+    CHECK(std::abs(limit.third_derivative(t) - (60.0 - 360.0 * (t / 2) + 360.0 * (t / 2) * (t / 2)) / 8.0) <= 1e-5);
+  }
+  // The cubic's rest fit of the same rows is another curve (the penalty differs).
+  const SmoothingSpline cubic = SmoothingSpline::fit_at_rest(x, y, dy, sm, 0.0, 1.0);
+  CHECK(cubic.degree() == 3);
+  CHECK(std::abs(cubic.at(0.5).d2s - s.at(0.5).d2s) > 1e-4);
+}

@@ -305,3 +305,91 @@ TEST_CASE("study table_rounding: its tables with the spread over equally valid o
     }
   }
 }
+
+// The quintic fit (program.table_fit = quintic, docs/lift-tables.md "The
+// quintic fit"): least Int S'''^2 from rest to rest at SM = 2 N. The same
+// tables as above.
+TEST_CASE("with the quintic fit the RMS deviation at 0.1 um is within 5 % for all five laws and the forces within 1 %",
+          "[table][rounding]") {
+  struct Expect {
+    const char* law;
+    double rms_rel;  // measured (table - closed form) / closed form, unshifted table
+  };
+  const Expect expected[] = {{"cycloidal", 0.0007},
+                             {"modified_trapezoidal", -0.0440},
+                             {"polynomial_345", 0.0000},
+                             {"polynomial_4567", -0.0057},
+                             {"modified_sine", -0.0327}};
+  for (const Expect& e : expected) {
+    INFO(e.law);
+    Case closed = law_case(e.law);
+    apply_assignment(closed, "program.table_fit=quintic");
+    const SimulationResult a = simulate_case(closed);
+    const SimulationResult b = simulate_case(table_of(closed, 1e-7));
+    std::size_t rest_fits = 0;  // one per stroke, quintic at SM = 2 N
+    for (const TableFitSummary& f : b.program->table_fits()) {
+      if (f.periodic) continue;
+      ++rest_fits;
+      CHECK(f.spline == TableSpline::quintic);
+      CHECK(f.smoothing == 2.0 * static_cast<double>(f.points));
+    }
+    CHECK(rest_fits == 2);
+    const double rms =
+        (b.criteria.rms_deviation_m_per_s2 - a.criteria.rms_deviation_m_per_s2) / a.criteria.rms_deviation_m_per_s2;
+    CHECK(std::abs(rms - e.rms_rel) <= kMeasuredAtol);
+    CHECK(std::abs(rms) <= kIssueRmsRel);
+    CHECK(worst(force_differences(b.criteria, a.criteria)) <= kIssueForceRel);
+  }
+}
+
+TEST_CASE("study table_rounding with the quintic fit: the spread over equally valid tables at 0.1 and 1 um",
+          "[table][rounding]") {
+  Case c;
+  apply_assignment(c, "program.table_fit=quintic");
+  TableRoundingOptions o;
+  o.samples = 40;
+  o.seed = 1;
+  const nlohmann::json j = table_rounding_study(c, o);
+  struct Expect {
+    const char* law;
+    const char* rounding;
+    double mean, min, max;  // RMS deviation over the 40 shifted tables, relative
+    double worst_force;     // largest |relative difference| of a force or torque over them
+  };
+  // Measured (docs/lift-tables.md, "The quintic fit").
+  const Expect expected[] = {
+      {"cycloidal", "fine", 0.0009, 0.0005, 0.0011, 0.0001},
+      {"modified_trapezoidal", "fine", -0.039, -0.044, -0.036, 0.0043},
+      {"polynomial_345", "fine", 0.0, 0.0, 0.0, 0.0},
+      {"polynomial_4567", "fine", -0.0049, -0.0060, -0.0035, 0.0002},
+      {"modified_sine", "fine", -0.029, -0.032, -0.028, 0.0025},
+      {"cycloidal", "coarse", 0.0040, 0.0029, 0.0054, 0.0003},
+      {"modified_trapezoidal", "coarse", -0.058, -0.065, -0.053, 0.0126},
+      {"polynomial_345", "coarse", 0.0, 0.0, 0.0, 0.0},
+      {"polynomial_4567", "coarse", -0.0056, -0.0071, -0.0027, 0.0007},
+      {"modified_sine", "coarse", -0.018, -0.024, -0.013, 0.0050},
+  };
+  for (const Expect& e : expected) {
+    INFO(e.law << " " << e.rounding);
+    const nlohmann::json& s = j["laws"][e.law][e.rounding]["spread"];
+    const nlohmann::json& rms = s["rms_deviation_m_per_s2"];
+    CHECK(std::abs(rms["relative_mean"].get<double>() - e.mean) <= kMeasuredAtol);
+    CHECK(std::abs(rms["relative_min"].get<double>() - e.min) <= kMeasuredAtol);
+    CHECK(std::abs(rms["relative_max"].get<double>() - e.max) <= kMeasuredAtol);
+    CHECK(std::abs(spread_worst_force(s) - e.worst_force) <= kMeasuredAtol);
+    // At 0.1 um every one of the 41 tables meets the issue's 5 % and 1 %.
+    if (std::string(e.rounding) == "fine") {
+      CHECK(std::abs(rms["relative_min"].get<double>()) <= kIssueRmsRel);
+      CHECK(std::abs(rms["relative_max"].get<double>()) <= kIssueRmsRel);
+      CHECK(spread_worst_force(s) <= kIssueForceRel);
+    }
+  }
+}
+
+TEST_CASE("the quintic fit is for strokes from rest to rest: a whole-cam fit refuses it", "[table][rounding]") {
+  Case t = table_of(law_case("cycloidal"), 1e-7);
+  t.model.program.segments = {SegmentSpec(SegmentKind::rise, 180.0), SegmentSpec(SegmentKind::return_, 360.0)};
+  t.model.program.table_fit = TableSpline::quintic;
+  CHECK_THROWS_WITH(simulate_case(t), Catch::Contains("program.table_fit") && Catch::Contains("quintic") &&
+                                          Catch::Contains("rest to rest"));
+}

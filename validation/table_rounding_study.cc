@@ -276,8 +276,11 @@ nlohmann::json table_rounding_study(const Case& c, const TableRoundingOptions& o
   return {{"step_deg", o.step_deg},
           {"samples", o.samples},
           {"seed", o.seed},
-          {"method", "whole-cam table, the case's segments given, default fit; shifted tables: row = q round((s + d) / q) - d, "
-                     "d uniform in [-q/2, q/2)"},
+          {"table_fit", table_spline_name(c.model.program.table_fit)},
+          {"method", std::string("whole-cam table, the case's segments given, ") +
+                         table_spline_name(c.model.program.table_fit) +
+                         " fit at its default SM unless the case sets one; shifted tables: row = q round((s + d) / q) - "
+                         "d, d uniform in [-q/2, q/2)"},
           {"laws", laws}};
 }
 
