@@ -17,15 +17,15 @@ foreach(_name IN LISTS _coscad_libraries)
   add_library(coscad::${_name} ALIAS coscad_${_name})
 endforeach()
 
-# RK4 and RK45 are header templates compiled in the caller: with the flags
-# the libraries were built with, a caller's integration agrees with the
-# CLI's to the bit.
-set(_coscad_isa_options -ffp-contract=off)
-if(COSCAD_ISA_RESOLVED STREQUAL "x86-64-v3")
-  list(APPEND _coscad_isa_options -march=x86-64-v3)
-endif()
-target_compile_options(coscad_solvers INTERFACE $<INSTALL_INTERFACE:${_coscad_isa_options}>)
-
+# No compile options are exported (no -march, no floating-point flags):
+# a consumer's flags stay the consumer's. The libraries, and so
+# simulate()/simulate_case(), compute with the flags they were built with
+# whatever the consumer's. RK4, RK45 and DOP853 are header templates
+# compiled in the caller, with the caller's flags: with a compiler's default
+# x86-64 target (no FMA instruction to fuse with) they give the CLI's bits;
+# flags that enable FMA (-march=x86-64-v3, -march=native, and any aarch64)
+# fuse RK45's stage sums and, without -ffp-contract=off, let the compiler
+# fuse elsewhere (README, "Use from C++").
 install(TARGETS coscad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS coscad_reference coscad_solvers coscad_engine coscad_validation coscad_reports
   EXPORT coscadTargets

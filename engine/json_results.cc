@@ -237,9 +237,25 @@ nlohmann::json simulation_to_json(const SimulationResult& r, bool include_timing
       {"rhs_evaluations", r.stats.rhs_evaluations},
       {"events", r.events_located},
       {"reported_cycle", r.resolved.cycles},
-      // The build's instruction set (cmake/instruction_set.cmake): results
-      // agree to the bit only between builds with the same one.
-      {"instruction_set", COSCAD_INSTRUCTION_SET},
+      // The instruction set this code was compiled for, as the compiler's
+      // predefined macros say (cmake/instruction_set.cmake, plus whatever
+      // CMAKE_CXX_FLAGS adds): x86-64 (the portable default), x86-64-v2/v3/v4,
+      // or the build's processor elsewhere. RK45 and DOP853 results agree to
+      // the bit only between builds with the same one.
+      {"instruction_set",
+#if defined(__x86_64__) && defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512CD__) && \
+    defined(__AVX512DQ__) && defined(__AVX512VL__)
+       "x86-64-v4"
+#elif defined(__x86_64__) && defined(__AVX2__) && defined(__FMA__) && defined(__BMI2__)
+       "x86-64-v3"
+#elif defined(__x86_64__) && defined(__SSE4_2__) && defined(__POPCNT__)
+       "x86-64-v2"
+#elif defined(__x86_64__)
+       "x86-64"
+#else
+       COSCAD_INSTRUCTION_SET
+#endif
+      },
   };
   if (include_timing) j["solver"]["wall_time_s"] = r.wall_time_s;
   if (s.method == SolverMethod::rk4) {

@@ -153,3 +153,21 @@ if(COSCAD_DPKG_DEB AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     -P ${CMAKE_CURRENT_SOURCE_DIR}/debian_package.cmake)
 endif()
 coscad_add_test(test_table_breaks test_table_breaks.cc)
+
+# The shipped machine code against the instruction set (cmake/instruction_set.cmake):
+# in the default build, no AVX, FMA, BMI or SSE4 instruction outside
+# run-time dispatched functions in the CLI, the static libraries and the
+# Python module; in the opt-in x86-64-v3 build the same search must find them.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_OBJDUMP)
+  set(_coscad_shipped_code $<TARGET_FILE:coscad>)
+  foreach(_name reference solvers engine validation reports)
+    list(APPEND _coscad_shipped_code $<TARGET_FILE:coscad_${_name}>)
+  endforeach()
+  if(TARGET coscad_python)
+    list(APPEND _coscad_shipped_code $<TARGET_FILE:coscad_python>)
+  endif()
+  add_test(NAME binary_instruction_set COMMAND ${CMAKE_COMMAND}
+    -DOBJDUMP=${CMAKE_OBJDUMP} -DEXPECT=${COSCAD_ISA} "-DFILES=${_coscad_shipped_code}"
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/binary_instruction_set
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/binary_instruction_set.cmake)
+endif()
