@@ -23,9 +23,9 @@ endforeach()
 # whatever the consumer's. RK4, RK45 and DOP853 are header templates
 # compiled in the caller, with the caller's flags: with a compiler's default
 # x86-64 target (no FMA instruction to fuse with) they give the CLI's bits;
-# flags that enable FMA (-march=x86-64-v3, -march=native, and any aarch64)
-# fuse RK45's stage sums and, without -ffp-contract=off, let the compiler
-# fuse elsewhere (README, "Use from C++").
+# -march=x86-64-v3 or native makes RK45's stage sums fused multiply-adds,
+# and wherever FMA exists (aarch64 too) GCC fuses other products and sums
+# unless the caller adds -ffp-contract=off (README, "Use from C++").
 install(TARGETS coscad RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS coscad_reference coscad_solvers coscad_engine coscad_validation coscad_reports
   EXPORT coscadTargets
