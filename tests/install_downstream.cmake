@@ -26,6 +26,12 @@ endif()
 run(${CMAKE_COMMAND} -S "${SOURCE}/examples/downstream" -B "${WORK}/example" -G Ninja
   -DCMAKE_BUILD_TYPE=Release "-DCMAKE_PREFIX_PATH=${prefix}")
 run(${CMAKE_COMMAND} --build "${WORK}/example")
+# The package passes no instruction-set or floating-point flags to its
+# users (cmake/install.cmake): none on the example's compile lines.
+file(READ "${WORK}/example/build.ninja" ninja)
+if(ninja MATCHES "(-march=[^ ]*|-mfma|-mavx[^ ]*|-ffp-contract=[^ ]*|-ffast-math)")
+  message(FATAL_ERROR "install: the CMake package put ${CMAKE_MATCH_1} on a consumer's compile line")
+endif()
 run("${WORK}/example/basic_rk45")
 set(example "${out}")
 
