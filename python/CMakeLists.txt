@@ -30,8 +30,8 @@ configure_file(coscad/__init__.py ${COSCAD_PYTHON_DIR}/__init__.py COPYONLY)
 
 set(COSCAD_PYTHON_INSTALL_DIR lib/python3/dist-packages/coscad CACHE STRING
   "Where install puts the Python package, relative to the prefix (Debian's path)")
-install(TARGETS coscad_python LIBRARY DESTINATION ${COSCAD_PYTHON_INSTALL_DIR})
-install(FILES coscad/__init__.py DESTINATION ${COSCAD_PYTHON_INSTALL_DIR})
+install(TARGETS coscad_python LIBRARY DESTINATION ${COSCAD_PYTHON_INSTALL_DIR} COMPONENT python)
+install(FILES coscad/__init__.py DESTINATION ${COSCAD_PYTHON_INSTALL_DIR} COMPONENT python)
 set(COSCAD_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)  # tests/ install checks
 # The .deb's Depends: the module is built for this Python minor version (its
 # ABI tag) and returns NumPy arrays.

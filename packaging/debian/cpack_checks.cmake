@@ -1,0 +1,9 @@
+# Read by cpack before it packages (CPACK_PROJECT_CONFIG_FILE, set in
+# cmake/install.cmake): refuses to make packages whose version the
+# changelog does not record, so each package's changelog.Debian.gz has an
+# entry for the version it carries.
+if(NOT CPACK_COSCAD_CHANGELOG_UPSTREAM_VERSION STREQUAL CPACK_PACKAGE_VERSION)
+  message(FATAL_ERROR "packaging/debian/changelog: its top entry is for version "
+    "${CPACK_COSCAD_CHANGELOG_UPSTREAM_VERSION}, the project is ${CPACK_PACKAGE_VERSION} "
+    "(CMakeLists.txt project(VERSION)); add an entry for ${CPACK_PACKAGE_VERSION}-1 on top")
+endif()
