@@ -14,7 +14,9 @@ run(${CMAKE_COMMAND} --install "${BUILD}" --prefix "${prefix}")
 foreach(f bin/coscad include/coscad/engine/run.h include/coscad/reference/cam_follower_system.h
           lib/cmake/coscad/coscadConfig.cmake lib/cmake/coscad/coscadConfigVersion.cmake
           share/coscad/validation/table_6_2.toml share/coscad/thesis/table_6_2.csv
-          share/coscad/benchmark/README.md share/coscad/report/figures.toml share/coscad/reports/make_figures.py)
+          share/coscad/benchmark/README.md share/coscad/report/figures.toml share/coscad/reports/make_figures.py
+          share/man/man1/coscad.1.gz share/doc/coscad/copyright share/doc/coscad/changelog.Debian.gz
+          share/doc/libcoscad-dev/copyright)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "install: ${prefix}/${f} is missing")
   endif()
