@@ -211,14 +211,27 @@ endif()
 # libcoscad-dev: Depends names exactly the Debian packages that hold the
 # CMake packages coscadConfig.cmake find_dependency()s. A project records
 # them (a CMakeFindDependencyMacro of its own, first on the module path,
-# finds each and notes its folder) and dpkg -S names the package of each
-# config file. CMake's own find modules (Threads) need no package.
+# finds each and notes a file of it: its config file, or for MPI, found by
+# CMake's FindMPI, mpi.h) and dpkg -S names the package of each file.
+# Threads (FindThreads) is the C library's, which needs no Depends.
 file(MAKE_DIRECTORY "${WORK}/root" "${WORK}/deps/record")
 run(dpkg-deb -x "${deb_libcoscad-dev}" "${WORK}/root")
 file(WRITE "${WORK}/deps/record/CMakeFindDependencyMacro.cmake" [=[
 macro(find_dependency dep)
   find_package(${ARGV} REQUIRED)
-  set_property(GLOBAL APPEND PROPERTY coscad_dependencies "${dep}=${${dep}_DIR}")
+  # Only coscad's own: a dependency's config file (SUNDIALS's finds OpenMP)
+  # answers for its own Depends.
+  if(NOT CMAKE_CURRENT_LIST_FILE MATCHES "/coscadConfig\\.cmake$")
+  elseif("${dep}" STREQUAL "MPI")
+    set_property(GLOBAL APPEND PROPERTY coscad_dependencies "MPI=${MPI_CXX_HEADER_DIR}/mpi.h")
+  else()
+    file(GLOB _file "${${dep}_DIR}/*[Cc]onfig.cmake")
+    list(FILTER _file EXCLUDE REGEX "[Vv]ersion\\.cmake$")
+    if(_file)
+      list(GET _file 0 _file)
+    endif()
+    set_property(GLOBAL APPEND PROPERTY coscad_dependencies "${dep}=${_file}")
+  endif()
 endmacro()
 ]=])
 file(WRITE "${WORK}/deps/CMakeLists.txt" [=[
@@ -235,16 +248,13 @@ set(needed)
 foreach(entry IN LISTS recorded)
   string(REGEX MATCH "^([^=]+)=(.*)$" _ "${entry}")
   set(dep "${CMAKE_MATCH_1}")
-  set(dir "${CMAKE_MATCH_2}")
-  if(NOT dir)
-    if(NOT EXISTS "${CMAKE_ROOT}/Modules/Find${dep}.cmake")
-      message(FATAL_ERROR "coscadConfig.cmake finds ${dep}, neither a config package nor a CMake module")
-    endif()
+  set(config "${CMAKE_MATCH_2}")
+  if(dep STREQUAL "Threads")
     continue()
   endif()
-  file(GLOB config "${dir}/*[Cc]onfig.cmake")
-  list(FILTER config EXCLUDE REGEX "[Vv]ersion\\.cmake$")
-  list(GET config 0 config)
+  if(NOT config OR NOT EXISTS "${config}")
+    message(FATAL_ERROR "coscadConfig.cmake finds ${dep}: no file of it to ask dpkg about (${entry})")
+  endif()
   file(REAL_PATH "${config}" config)
   run(dpkg -S "${config}")
   string(REGEX MATCH "^[^:]+" owner "${out}")
