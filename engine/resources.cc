@@ -45,6 +45,9 @@ std::string data_dir() {
   const fs::path binary = this_binary();
   if (!binary.empty()) {
     fs::path dir = binary.parent_path();
+    // A pip-installed module carries the data in its package (setup.py):
+    // site-packages/coscad/data beside site-packages/coscad/_coscad*.so.
+    if (holds_data(dir / "data")) return (dir / "data").string();
     for (int up = 0; up < 5 && !dir.empty(); ++up, dir = dir.parent_path()) {
       if (holds_data(dir / "share" / "coscad")) return (dir / "share" / "coscad").string();
       if (dir == dir.root_path()) break;
@@ -52,7 +55,8 @@ std::string data_dir() {
   }
   if (holds_data(COSCAD_SOURCE_DATA_DIR)) return COSCAD_SOURCE_DATA_DIR;
   if (holds_data(COSCAD_INSTALL_DATA_DIR)) return COSCAD_INSTALL_DATA_DIR;
-  throw_input_error("data folder", "share/coscad beside the program, " COSCAD_SOURCE_DATA_DIR ", " COSCAD_INSTALL_DATA_DIR
+  throw_input_error("data folder",
+                    "data/ or share/coscad beside the program, " COSCAD_SOURCE_DATA_DIR ", " COSCAD_INSTALL_DATA_DIR
                     " or a folder named by COSCAD_DATA_DIR, holding validation/*.toml",
                     "none of them");
 }

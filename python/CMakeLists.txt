@@ -3,8 +3,14 @@
 # (PYTHONPATH=build/python); install puts it in the Debian Python path
 # (lib/python3/dist-packages). Not built with sanitizers (an ASan extension
 # does not load into a plain interpreter) or with MPI.
+# COSCAD_PYTHON_REQUIRED (set by setup.py for pip install) makes "off" an error.
+option(COSCAD_PYTHON_REQUIRED "Stop when the Python module cannot be built" OFF)
+set(_coscad_python_off STATUS)
+if(COSCAD_PYTHON_REQUIRED)
+  set(_coscad_python_off FATAL_ERROR)
+endif()
 if(CMAKE_CXX_FLAGS MATCHES "sanitize" OR COSCAD_WITH_MPI)
-  message(STATUS "coscad Python module: off (sanitizer or MPI build)")
+  message(${_coscad_python_off} "coscad Python module: off (sanitizer or MPI build)")
   return()
 endif()
 # Debian's interpreter first: the Debian packages (pybind11, NumPy, pytest,
@@ -15,7 +21,7 @@ endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG QUIET)
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
-  message(STATUS "coscad Python module: off (Python 3 development files or pybind11 not found)")
+  message(${_coscad_python_off} "coscad Python module: off (Python 3 development files or pybind11 not found)")
   return()
 endif()
 message(STATUS "coscad Python module: on (Python ${Python3_VERSION}, pybind11 ${pybind11_VERSION})")

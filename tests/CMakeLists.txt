@@ -153,3 +153,19 @@ if(COSCAD_DPKG_DEB AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     -P ${CMAKE_CURRENT_SOURCE_DIR}/debian_package.cmake)
 endif()
 coscad_add_test(test_table_breaks test_table_breaks.cc)
+
+# pip install . (pyproject.toml, setup.py) offline into a fresh virtual
+# environment: the module imports from another folder, finds its packaged
+# data and gives the CLI's criteria; a Python without NumPy is refused.
+# Label packaging: the install test builds the module again (its own CMake
+# folder under build/pip; quick with a warm ccache). Not in sanitizer builds.
+if(COSCAD_PYTHON_EXECUTABLE AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
+  foreach(_mode install no_numpy)
+    add_test(NAME python_pip_${_mode} COMMAND ${CMAKE_COMMAND}
+      -DMODE=${_mode} -DPYTHON=${COSCAD_PYTHON_EXECUTABLE} -DCOSCAD=$<TARGET_FILE:coscad>
+      -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/python_pip_${_mode}
+      -DLAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/python_pip_install.cmake)
+    set_tests_properties(python_pip_${_mode} PROPERTIES LABELS "packaging")
+  endforeach()
+endif()
