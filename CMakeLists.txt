@@ -77,9 +77,10 @@ add_library(coscad_reference
   reference/rigid_kinematics.cc
 )
 # Installed headers keep their folder: #include "engine/run.h" from
-# PREFIX/include/coscad.
+# PREFIX/include/coscad; PREFIX/include serves <coscad/coscad.h>, which the
+# source tree's root serves in the build tree.
 set(COSCAD_INCLUDES $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/coscad>)
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/coscad> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(coscad_reference PUBLIC ${COSCAD_INCLUDES})
 target_link_libraries(coscad_reference PUBLIC Eigen3::Eigen)
 
@@ -161,6 +162,19 @@ target_link_libraries(coscad PRIVATE coscad_engine coscad_validation coscad_repo
   CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
 target_compile_definitions(coscad PRIVATE COSCAD_VERSION="${PROJECT_VERSION}"
   COSCAD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `coscad --version` names the commit: a header written at every build
+# (rewritten only when the commit changes, so it never goes stale and an
+# unchanged tree recompiles nothing); COSCAD_COMMIT overrides git (a tarball
+# has no .git: "unknown").
+set(COSCAD_COMMIT "" CACHE STRING "source commit for coscad --version (empty: git describe of the source tree)")
+set(_coscad_commit_header ${PROJECT_BINARY_DIR}/generated/cli/commit.h)
+add_custom_target(coscad_commit_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${_coscad_commit_header}
+    -DCOMMIT=${COSCAD_COMMIT} -P ${PROJECT_SOURCE_DIR}/cmake/commit_header.cmake
+  BYPRODUCTS ${_coscad_commit_header}
+  VERBATIM)
+add_dependencies(coscad coscad_commit_header)
+target_include_directories(coscad PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 if(COSCAD_BUILD_PYTHON)
   add_subdirectory(python)

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/commit.h"  // generated: COSCAD_COMMIT (cmake/commit_header.cmake)
 #include "engine/distributed.h"
 #include "engine/process_memory.h"
 #include "engine/run.h"
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
   DistributedSession session(&argc, &argv);
   CLI::App app{"coscad: cam-follower system dynamics (COSCAD reference implementation)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("coscad ") + COSCAD_VERSION);
+  app.set_version_flag("--version", std::string("coscad ") + COSCAD_VERSION + " (commit " + COSCAD_COMMIT + ")");
   coscad::cli::CommonOptions theory_opts, simulate_opts;
   coscad::cli::ValidateOptions validate_opts;
 

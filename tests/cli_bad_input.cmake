@@ -138,6 +138,6 @@ expect_failure("--json: 1 required TEXT missing"
   simulate --json)
 # --version names the program and its version, exit 0.
 execute_process(COMMAND "${COSCAD}" --version RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0 OR NOT out MATCHES "^coscad [0-9]+\\.[0-9]+\\.[0-9]+\n$")
-  message(FATAL_ERROR "coscad --version: expected 'coscad X.Y.Z' and exit 0, got ${rc}: '${out}' '${err}'")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "^coscad [0-9]+\\.[0-9]+\\.[0-9]+ \\(commit [^)]+\\)\n$")
+  message(FATAL_ERROR "coscad --version: expected 'coscad X.Y.Z (commit C)' and exit 0, got ${rc}: '${out}' '${err}'")
 endif()
