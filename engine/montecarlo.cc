@@ -72,7 +72,7 @@ std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarl
         const std::uint64_t seed = o.consecutive_seeds ? o.seed + i : realisation_seed(o.seed, i);
         CriteriaSample s;
         try {
-          flatten(criteria_to_json(simulate(with_lift_error_seed(setup, seed)).criteria), "", s);
+          s = criteria_by_name(simulate(with_lift_error_seed(setup, seed)).criteria);
         } catch (const UndercutError& e) {
           // A realisation whose machined cam cannot be cut: counted, left
           // out of the statistics.
@@ -106,26 +106,87 @@ nlohmann::json run_montecarlo(const Case& base, const MonteCarloOptions& o) {
 nlohmann::json montecarlo_to_json(const Case& base, const MonteCarloOptions& o,
                                   const std::vector<CriteriaSample>& results,
                                   const std::vector<std::string>& refused) {
+  MonteCarloResult r;
+  r.samples = o.samples;
+  r.seed = o.seed;
+  r.statistics = criteria_statistics(results);
+  r.refused = refused;
+  return montecarlo_to_json(base, r);
+}
+
+nlohmann::json montecarlo_to_json(const Case& base, const MonteCarloResult& r) {
+  // The statistics nested under the dotted names' parts.
+  nlohmann::json criteria = nlohmann::json::object();
+  for (const auto& [name, st] : r.statistics) {
+    std::string pointer = "/" + name;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    criteria[nlohmann::json::json_pointer(pointer)] = {
+        {"mean", st.mean}, {"p2.5", st.p2_5}, {"p50", st.p50}, {"p97.5", st.p97_5}};
+  }
+  nlohmann::json out{{"samples", r.samples}, {"seed", r.seed}, {"case", case_to_json(base)}, {"criteria", criteria}};
+  if (!r.refused.empty()) out["refused"] = {{"realisations", r.refused.size()}, {"first", r.refused.front()}};
+  return out;
+}
+
+CriteriaSample criteria_by_name(const Criteria& criteria) {
+  CriteriaSample s;
+  flatten(criteria_to_json(criteria), "", s);
+  return s;
+}
+
+namespace {
+
+// "a, b, c" of a map's names, for messages.
+template <class Map>
+std::string names_of(const Map& m) {
+  std::string text;
+  for (const auto& entry : m) text += (text.empty() ? "" : ", ") + entry.first;
+  return text.empty() ? "(none)" : text;
+}
+
+}  // namespace
+
+double criterion_value(const CriteriaSample& sample, const std::string& name) {
+  const auto it = sample.find(name);
+  if (it == sample.end()) throw_input_error("criterion", "one of " + names_of(sample), "'" + name + "'");
+  return it->second;
+}
+
+std::map<std::string, CriterionStatistics> criteria_statistics(const std::vector<CriteriaSample>& results) {
+  std::map<std::string, CriterionStatistics> out;
+  if (results.empty()) return out;
   // Names present in every realisation (a criterion omitted for lack of a
   // segment is omitted in all of them).
-  nlohmann::json criteria = nlohmann::json::object();
   for (const auto& [name, value] : results.front()) {
     (void)value;
     std::vector<double> v = criterion_values(results, name);
     double sum = 0.0;
     for (double x : v) sum += x;  // index order: the same bits for any thread count
     std::sort(v.begin(), v.end());
-    nlohmann::json stats{{"mean", sum / static_cast<double>(v.size())},
-                         {"p2.5", percentile_sorted(v, 2.5)},
-                         {"p50", percentile_sorted(v, 50.0)},
-                         {"p97.5", percentile_sorted(v, 97.5)}};
-    std::string pointer = "/" + name;
-    std::replace(pointer.begin(), pointer.end(), '.', '/');
-    criteria[nlohmann::json::json_pointer(pointer)] = stats;
+    CriterionStatistics& st = out[name];
+    st.count = v.size();
+    st.mean = sum / static_cast<double>(v.size());
+    st.p2_5 = percentile_sorted(v, 2.5);
+    st.p50 = percentile_sorted(v, 50.0);
+    st.p97_5 = percentile_sorted(v, 97.5);
   }
-  nlohmann::json out{{"samples", o.samples}, {"seed", o.seed}, {"case", case_to_json(base)}, {"criteria", criteria}};
-  if (!refused.empty()) out["refused"] = {{"realisations", refused.size()}, {"first", refused.front()}};
   return out;
+}
+
+const CriterionStatistics& MonteCarloResult::criterion(const std::string& name) const {
+  const auto it = statistics.find(name);
+  if (it == statistics.end()) throw_input_error("criterion", "one of " + names_of(statistics), "'" + name + "'");
+  return it->second;
+}
+
+MonteCarloResult montecarlo(const Case& base, const MonteCarloOptions& o) {
+  MonteCarloResult r;
+  r.samples = o.samples;
+  r.seed = o.seed;
+  r.realisations = montecarlo_samples(base, o, &r.refused);
+  if (r.realisations.empty()) throw UndercutError("every realisation refused: " + r.refused.front());
+  r.statistics = criteria_statistics(r.realisations);
+  return r;
 }
 
 }  // namespace coscad

@@ -153,3 +153,13 @@ if(COSCAD_DPKG_DEB AND NOT CMAKE_CXX_FLAGS MATCHES "sanitize")
     -P ${CMAKE_CURRENT_SOURCE_DIR}/debian_package.cmake)
 endif()
 coscad_add_test(test_table_breaks test_table_breaks.cc)
+
+# coscad --version names the version and the commit (git describe of the
+# source tree at build time; "unknown" for a tree without git).
+add_test(NAME cli_version COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DSOURCE=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_version
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_version.cmake)
+# The C++ API's one naming scheme for criteria (engine/montecarlo.h),
+# through the umbrella header <coscad/coscad.h>.
+coscad_add_test(test_api_names test_api_names.cc)
