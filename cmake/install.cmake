@@ -40,6 +40,7 @@ foreach(_dir reference solvers engine validation reports)
     FILES_MATCHING PATTERN "*.h" PATTERN "toml_strings.h" EXCLUDE)
 endforeach()
 
+install(FILES ${PROJECT_SOURCE_DIR}/coscad/coscad.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/coscad)  # the umbrella header
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coscad)
 install(FILES ${PROJECT_SOURCE_DIR}/reports/make_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/coscad/reports)
 
