@@ -180,6 +180,7 @@ if(COSCAD_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 include(cmake/install.cmake)
+include(cmake/api_reference.cmake)  # the `doc` target (Doxygen)
 
 if(COSCAD_BUILD_TESTS)
   enable_testing()

@@ -163,3 +163,32 @@ add_test(NAME cli_version COMMAND ${CMAKE_COMMAND}
 # The C++ API's one naming scheme for criteria (engine/montecarlo.h),
 # through the umbrella header <coscad/coscad.h>.
 coscad_add_test(test_api_names test_api_names.cc)
+
+# docs/api.md's code compiled and run (tests/docs_api.py): its CMake project
+# finds this build tree as a package (the installed package's
+# coscadConfig.cmake over the build tree's targets, written here), every
+# ```cpp block builds as a program against the build's libraries and exits
+# 0, and the numbers a program prints equal the CLI's.
+set(_coscad_build_package ${CMAKE_CURRENT_BINARY_DIR}/docs_api_package)
+export(TARGETS coscad_reference coscad_solvers coscad_engine coscad_validation coscad_reports
+  NAMESPACE coscad:: FILE ${_coscad_build_package}/coscadTargets.cmake)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/coscadConfig.cmake.in
+  ${_coscad_build_package}/coscadConfig.cmake INSTALL_DESTINATION ${_coscad_build_package}
+  INSTALL_PREFIX ${_coscad_build_package})
+write_basic_package_version_file(${_coscad_build_package}/coscadConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+add_test(NAME docs_api COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_api.py
+  --doc ${PROJECT_SOURCE_DIR}/docs/api.md --work ${CMAKE_CURRENT_BINARY_DIR}/docs_api
+  --package ${_coscad_build_package} --coscad $<TARGET_FILE:coscad> --cmake ${CMAKE_COMMAND}
+  --cxx ${CMAKE_CXX_COMPILER} --generator ${CMAKE_GENERATOR} --build-type ${CMAKE_BUILD_TYPE}
+  "--cxx-flags=${CMAKE_CXX_FLAGS}" "--linker-flags=${CMAKE_EXE_LINKER_FLAGS}"
+  "--launcher=${CMAKE_CXX_COMPILER_LAUNCHER}")
+
+# The API reference: Doxygen on the public headers without a warning, every
+# header's comments on its page (tests/docs_doxygen.py; about 15 s of CPU).
+if(TARGET doc)
+  add_test(NAME docs_doxygen COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs_doxygen.py
+    --doxygen ${DOXYGEN_EXECUTABLE} --doxyfile ${PROJECT_BINARY_DIR}/docs/Doxyfile
+    --source ${PROJECT_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/docs_doxygen ${COSCAD_DOC_HEADERS})
+  set_tests_properties(docs_doxygen PROPERTIES LABELS "docs;long")
+endif()
