@@ -46,6 +46,7 @@ foreach(_dir reference solvers engine validation reports)
     COMPONENT dev FILES_MATCHING PATTERN "*.h" PATTERN "toml_strings.h" EXCLUDE)
 endforeach()
 
+install(FILES ${PROJECT_SOURCE_DIR}/coscad/coscad.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/coscad COMPONENT dev)  # the umbrella header
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coscad COMPONENT cli)
 install(FILES ${PROJECT_SOURCE_DIR}/reports/make_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/coscad/reports
   COMPONENT cli)
