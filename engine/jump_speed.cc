@@ -40,20 +40,37 @@ Trial run_at(const Case& base, double rpm, std::size_t& count) {
 
 }  // namespace
 
-JumpOnset find_jump_onset(const Case& c, double resolution) {
+namespace {
+
+// Bisections of (lo, hi] left before it is narrower than the resolution.
+std::size_t bisections_left(double lo, double hi, double resolution) {
+  std::size_t k = 0;
+  for (double w = hi - lo; w > resolution; w *= 0.5) ++k;
+  return k;
+}
+
+}  // namespace
+
+JumpOnset find_jump_onset(const Case& c, double resolution,
+                          const std::function<void(std::size_t, std::size_t)>& progress) {
   if (!(resolution > 0.0) || !std::isfinite(resolution)) {
     throw_input_error("--resolution", "a speed resolution > 0 rpm", format_number(resolution));
   }
   JumpOnset out;
+  const auto tell = [&](std::size_t left) {
+    if (progress) progress(out.simulations, out.simulations + left);
+  };
   double lo, hi;  // lo does not jump, hi does
   Trial at_hi{};
   Trial t = run_at(c, c.model.speed_rpm, out.simulations);
+  tell(1);
   if (t.jumps) {
     hi = c.model.speed_rpm, at_hi = t;
     lo = hi / 1.1;
-    while ((t = run_at(c, lo, out.simulations)).jumps) {
+    while ((t = run_at(c, lo, out.simulations)), tell(1), t.jumps) {
       hi = lo, at_hi = t;
       if (lo <= kMinSpeedRpm) {  // jumps at any speed: the preload cannot hold it
+        tell(0);
         out.found = true, out.onset_rpm = hi, out.no_jump_rpm = 0.0;
         out.segment = at_hi.segment, out.lift_off_deg = at_hi.lift_off_deg;
         out.segment_kind = at_hi.segment_kind;
@@ -64,8 +81,11 @@ JumpOnset find_jump_onset(const Case& c, double resolution) {
   } else {
     lo = c.model.speed_rpm;
     hi = std::min(kMaxSpeedRpm, lo * 1.1);
-    while (!(t = run_at(c, hi, out.simulations)).jumps) {
-      if (hi >= kMaxSpeedRpm) return out;  // no jump below the largest speed
+    while ((t = run_at(c, hi, out.simulations)), tell(1), !t.jumps) {
+      if (hi >= kMaxSpeedRpm) {  // no jump below the largest speed
+        tell(0);
+        return out;
+      }
       lo = hi;
       hi = std::min(kMaxSpeedRpm, hi * 1.1);
     }
@@ -76,7 +96,9 @@ JumpOnset find_jump_onset(const Case& c, double resolution) {
     t = run_at(c, mid, out.simulations);
     if (t.jumps) hi = mid, at_hi = t;
     else lo = mid;
+    tell(bisections_left(lo, hi, resolution));
   }
+  tell(0);
   out.found = true;
   out.onset_rpm = hi;
   out.no_jump_rpm = lo;

@@ -9,6 +9,7 @@
 // show contact force falling steadily with speed).
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -28,7 +29,11 @@ struct JumpOnset {
 };
 
 // Throws InputError for resolution_rpm <= 0 or an inconsistent case.
-JumpOnset find_jump_onset(const Case& c, double resolution_rpm = 1.0);
+// `progress` (may be empty) is called after each run with the runs done and
+// the runs known to be needed: done + 1 while the bracket grows, done plus
+// the bisections left once it is found, done at the end.
+JumpOnset find_jump_onset(const Case& c, double resolution_rpm = 1.0,
+                          const std::function<void(std::size_t done, std::size_t total)>& progress = {});
 
 nlohmann::json jump_onset_to_json(const JumpOnset& j);
 

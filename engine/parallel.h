@@ -11,19 +11,26 @@
 #include <thread>
 #include <vector>
 
+#include "engine/cancel.h"
+
 namespace coscad {
 
-// threads = 0: every core. progress(done, n) is called under a lock.
+// threads = 0: every core. progress(done, n) is called under a lock. The
+// caller's cancel flag (engine/cancel.h) holds in the workers too, and is
+// checked before each item.
 inline void parallel_for(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn,
                          const std::function<void(std::size_t, std::size_t)>& progress = {}) {
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex mutex;
   std::exception_ptr error;
+  const std::atomic<bool>* const cancel = cancel_flag;
   auto worker = [&] {
+    const CancelScope scope(cancel);
     for (;;) {
       const std::size_t i = next.fetch_add(1);
       if (i >= n) return;
       try {
+        throw_if_cancelled();
         fn(i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);

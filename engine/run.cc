@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "engine/cancel.h"
 #include "engine/case_keys.h"
 #include "engine/flights.h"
 #include "reference/input_error.h"
@@ -40,19 +41,31 @@ class Recorder {
     r_.states.insert(r_.states.end(), x.begin(), x.end());
   }
 
+  // Every RK4 step and every output point: also where a cancelled run
+  // stops (engine/cancel.h).
   void check_finite(double t, std::span<const double> x) {
+    throw_if_cancelled();
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (!std::isfinite(x[i])) {
         throw SolverFailure("solver " + to_string(r_.resolved.solver.method) + ": state " + std::to_string(i) +
-                            " is not finite at t = " + format_readable(t) + " s (nominal cam angle " +
-                            format_readable(t * system_.derived().omega_rad_per_s * 180.0 / std::numbers::pi) +
-                            " deg); last good state " + state_text(last_good_));
+                                " is not finite at t = " + format_readable(t) + " s (nominal cam angle " +
+                                format_readable(cam_angle_deg(t)) + " deg); last good state " + state_text(last_good_),
+                            t, cam_angle_deg(t), good_ ? last_good_ : std::vector<double>{});
       }
     }
     last_good_.assign(x.begin(), x.end());
+    last_good_t_ = t;
+    good_ = true;
   }
 
   const std::vector<double>& last_good() const { return last_good_; }
+
+  // A failure inside a step: its message, with the last good state's time,
+  // cam angle and values when there is one.
+  SolverFailure failure(const std::string& message) const {
+    if (!good_) return SolverFailure(message);
+    return SolverFailure(message, last_good_t_, cam_angle_deg(last_good_t_), last_good_);
+  }
 
   void event(double t, std::span<const double> x, std::size_t k, int direction) {
     ++r_.events_located;
@@ -72,8 +85,12 @@ class Recorder {
  private:
   const CamFollowerSystem& system_;
   SimulationResult& r_;
+  double cam_angle_deg(double t) const { return t * system_.derived().omega_rad_per_s * 180.0 / std::numbers::pi; }
+
   double t_first_;
   std::vector<double> last_good_;
+  double last_good_t_ = 0.0;
+  bool good_ = false;
 };
 
 void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, SimulationResult& r,
@@ -114,8 +131,8 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
     // The recorder sees only step ends: a stage state that overflowed
     // within a step reaches the model first (a lift-error spline refuses a
     // non-finite cam angle). That is the run diverging, not bad input.
-    throw SolverFailure("solver rk4: a stage state is not finite (" + std::string(e.what()) +
-                        "); last good state " + state_text(rec.last_good()));
+    throw rec.failure("solver rk4: a stage state is not finite (" + std::string(e.what()) +
+                      "); last good state " + state_text(rec.last_good()));
   }
 }
 
@@ -192,7 +209,7 @@ SimulationResult simulate(const Setup& setup) {
       } catch (const SolverFailure&) {
         throw;
       } catch (const std::runtime_error& e) {
-        throw SolverFailure("solver " + to_string(c.solver.method) + ": " + e.what());
+        throw rec.failure("solver " + to_string(c.solver.method) + ": " + e.what());
       }
     }
   }

@@ -50,6 +50,15 @@ struct SimulationResult {
 class SolverFailure : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+  SolverFailure(const std::string& message, double time_s, double cam_angle_deg, std::vector<double> state)
+      : std::runtime_error(message), time_s(time_s), cam_angle_deg(cam_angle_deg), state(std::move(state)) {}
+  // Where the run stopped, when the failure knows it: the time (s) and the
+  // nominal cam angle (deg) of the non-finite state, or of the last good
+  // state when the solver failed inside a step; the last good state (SI,
+  // the state vector's order; empty when none was recorded).
+  std::optional<double> time_s;
+  std::optional<double> cam_angle_deg;
+  std::vector<double> state;
 };
 
 // The dynamics of a resolved setup (engine/setup.h). Throws UndercutError

@@ -29,6 +29,10 @@ nlohmann::json run_sweep(const Case& base, const SweepOptions& o) {
     // Monte Carlo parallelises over realisations; the points go one by one.
     for (std::size_t i = 0; i < cases.size(); ++i) {
       MonteCarloOptions mo{o.samples, o.seed, o.threads, {}, false};
+      if (o.progress) {
+        const std::size_t before = i * o.samples, total = cases.size() * o.samples;
+        mo.progress = [&o, before, total](std::size_t done, std::size_t) { o.progress(before + done, total); };
+      }
       try {
         points[i] = run_montecarlo(cases[i], mo)["criteria"];
       } catch (const UndercutError& e) {
@@ -42,7 +46,7 @@ nlohmann::json run_sweep(const Case& base, const SweepOptions& o) {
       } catch (const UndercutError& e) {
         refused[i] = e.what();
       }
-    });
+    }, o.progress);
   }
   nlohmann::json out{{"key", o.key}, {"values", o.values}, {"points", nlohmann::json::array()}};
   for (std::size_t i = 0; i < cases.size(); ++i) {

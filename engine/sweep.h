@@ -4,6 +4,7 @@
 // run in parallel; the result is in the order of the values.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,9 @@ struct SweepOptions {
   std::size_t samples = 0;          // > 0: Monte Carlo at each point
   std::uint64_t seed = 1;
   unsigned threads = 0;
+  // May be empty; called under a lock as points finish (samples = 0) or as
+  // realisations finish (samples > 0: total = points x samples).
+  std::function<void(std::size_t done, std::size_t total)> progress;
 };
 
 // JSON {"key", "values", "points": [{"value", "criteria"}]}; criteria as

@@ -25,13 +25,17 @@ set(COSCAD_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/coscad)
 # engine's code is the static libraries' either way).
 pybind11_add_module(coscad_python NO_EXTRAS coscad_module.cc)
 set_target_properties(coscad_python PROPERTIES OUTPUT_NAME _coscad LIBRARY_OUTPUT_DIRECTORY ${COSCAD_PYTHON_DIR})
-target_link_libraries(coscad_python PRIVATE coscad_engine coscad_validation)
+target_link_libraries(coscad_python PRIVATE coscad_engine coscad_validation coscad_reports)
 configure_file(coscad/__init__.py ${COSCAD_PYTHON_DIR}/__init__.py COPYONLY)
+# Type stubs and the PEP 561 marker, beside the module (python/tests/test_stubs.py checks them).
+configure_file(coscad/__init__.pyi ${COSCAD_PYTHON_DIR}/__init__.pyi COPYONLY)
+configure_file(coscad/py.typed ${COSCAD_PYTHON_DIR}/py.typed COPYONLY)
 
 set(COSCAD_PYTHON_INSTALL_DIR lib/python3/dist-packages/coscad CACHE STRING
   "Where install puts the Python package, relative to the prefix (Debian's path)")
 install(TARGETS coscad_python LIBRARY DESTINATION ${COSCAD_PYTHON_INSTALL_DIR})
 install(FILES coscad/__init__.py DESTINATION ${COSCAD_PYTHON_INSTALL_DIR})
+install(FILES coscad/__init__.pyi coscad/py.typed DESTINATION ${COSCAD_PYTHON_INSTALL_DIR})
 set(COSCAD_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} PARENT_SCOPE)  # tests/ install checks
 # The .deb's Depends: the module is built for this Python minor version (its
 # ABI tag) and returns NumPy arrays.

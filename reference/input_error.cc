@@ -7,7 +7,7 @@ namespace coscad {
 
 void throw_input_error(const std::string& input, const std::string& expected,
                        const std::string& received) {
-  throw InputError(input + ": expected " + expected + ", got " + received);
+  throw InputError(input, expected, received);
 }
 
 std::string format_number(double value) {

@@ -14,6 +14,15 @@ namespace coscad {
 class InputError : public std::runtime_error {
  public:
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
+  // "<input>: expected <expected>, got <received>", its parts kept for
+  // callers that want them (the Python module's InputError.key, .expected
+  // and .got); empty for an error made from a message alone.
+  InputError(const std::string& input, const std::string& expected, const std::string& received)
+      : std::runtime_error(input + ": expected " + expected + ", got " + received),
+        input(input),
+        expected(expected),
+        received(received) {}
+  std::string input, expected, received;
 };
 
 // "<input>: expected <expected>, got <received>"
