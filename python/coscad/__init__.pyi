@@ -7,7 +7,9 @@ import numpy
 import numpy.typing
 
 __version__: str
-__all__: list[str]
+__all__ = ["InputError", "SolverError", "Simulation", "MonteCarlo", "simulate", "theory", "montecarlo",
+           "sweep", "jump_speed", "validate", "profile", "lift_error", "study", "compare", "plot", "keys",
+           "data_dir"]
 
 _PathLike = Union[str, os.PathLike[str]]
 _Case = Union[str, os.PathLike[str], Mapping[str, Any], None]
