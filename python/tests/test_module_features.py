@@ -322,3 +322,13 @@ def test_import_without_numpy_fails_at_import_with_a_clear_message():
                        capture_output=True, text=True)
     assert p.returncode != 0
     assert "ImportError: coscad needs NumPy" in p.stderr and "python3-numpy" in p.stderr, p.stderr
+
+
+def test_lift_error_spread_example_runs_and_draws():
+    png = WORK / "lift_error_spread.png"
+    png.unlink(missing_ok=True)
+    p = subprocess.run([sys.executable, str(SOURCE / "examples" / "python" / "lift_error_spread.py"), str(png), "20"],
+                       capture_output=True, text=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    assert p.returncode == 0, p.stderr
+    assert "realisations 20/20" in p.stderr  # the progress line
+    assert "p50" in p.stdout and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
