@@ -78,12 +78,13 @@ def test_jump_speed_progress_ends_at_the_simulations_run():
 
 
 def test_validate_progress_counts_the_tables():
+    import tomllib
+    specs = sorted((SOURCE / "data" / "validation").glob("*.toml"))
+    analytic = [p for p in specs if tomllib.loads(p.read_text())["suite"] == "analytic"]
     calls, progress = recorder()
-    v = coscad.validate("analytic", progress=progress)
-    tables = {c["id"].split(" ")[0] if "id" in c else None for c in v["checks"]}
-    assert calls[-1][0] == calls[-1][1] and calls[-1][0] >= 1
-    assert_progress(calls, calls[-1][1])
-    assert len(calls) >= 2 or len(tables) == 1
+    coscad.validate("analytic", progress=progress)
+    assert_progress(calls, len(analytic))
+    assert set(calls) <= {(k, len(analytic)) for k in range(len(analytic) + 1)}  # tables done of those selected
 
 
 def test_an_exception_in_progress_stops_the_call_and_propagates():
