@@ -97,13 +97,13 @@ def test_trace_of_other_programs_and_the_kinematic_analysis():
         assert_trace_is_the_csv(r, csv_path)
         if case == str(no_dwell):
             assert r.trace["segment"][0] == "return" and "rise" in r.trace["segment"]
-    # The numeric columns are views on one block the result owns, each over
-    # its own part: writing to one leaves the others as they were.
+    # The numeric columns are read-only views on one block the result owns,
+    # each over its own part.
     first, second = r.trace["time_s"], r.trace["cam_angle_deg"]
     assert first.base is not None and first.base is second.base
-    before = second.copy()
-    first[:] = -1.0
-    assert np.array_equal(second, before)
+    assert not np.shares_memory(first, second)
+    with pytest.raises(ValueError, match="read-only"):
+        first[:] = -1.0
 
 
 def test_simulate_profile_names_the_pieces_of_the_call():

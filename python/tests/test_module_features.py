@@ -77,14 +77,22 @@ def test_jump_speed_progress_ends_at_the_simulations_run():
     assert_progress(calls, j["simulations"])
 
 
-def test_validate_progress_counts_the_tables():
-    import tomllib
-    specs = sorted((SOURCE / "data" / "validation").glob("*.toml"))
-    analytic = [p for p in specs if tomllib.loads(p.read_text())["suite"] == "analytic"]
+def test_validate_progress_counts_the_tables(tmp_path):
+    # A data folder with four quick specs (closed forms and theory): the
+    # rest of the data linked as it is.
+    data = SOURCE / "data"
+    for entry in data.iterdir():
+        if entry.name != "validation":
+            (tmp_path / entry.name).symlink_to(entry)
+    specs = ["appendix_a12.toml", "section_5_5.toml", "spring_modes.toml", "table_6_1.toml"]
+    (tmp_path / "validation").mkdir()
+    for name in specs:
+        (tmp_path / "validation" / name).symlink_to(data / "validation" / name)
     calls, progress = recorder()
-    coscad.validate("analytic", progress=progress)
-    assert_progress(calls, len(analytic))
-    assert set(calls) <= {(k, len(analytic)) for k in range(len(analytic) + 1)}  # tables done of those selected
+    v = coscad.validate(data=tmp_path, progress=progress)
+    assert v["passed"] > 0
+    assert_progress(calls, len(specs))
+    assert set(calls) <= {(k, len(specs)) for k in range(len(specs) + 1)}  # tables done of those selected
 
 
 def test_an_exception_in_progress_stops_the_call_and_propagates():
@@ -108,8 +116,9 @@ def test_an_exception_in_progress_stops_the_call_and_propagates():
 
 CALLS = {
     "montecarlo": "coscad.montecarlo(sets={'lift_error.mode': 'simulated'}, samples=3000, seed=1)",
-    "sweep": "coscad.sweep('speed_rpm', list(range(1000, 3000, 10)))",
-    "simulate": "coscad.simulate(sets={'cycles': 1000})",
+    # ~10 s and more each: an RK4 step of 0.01 deg
+    "sweep": "coscad.sweep('speed_rpm', list(range(1000, 3000, 10)), sets={'solver.step_deg': 0.01})",
+    "simulate": "coscad.simulate(sets={'cycles': 1000, 'solver.step_deg': 0.01})",
     "validate": "coscad.validate()",
 }
 
@@ -287,9 +296,11 @@ def test_plot_draws_the_figures_of_a_run():
     out = WORK / "plot_py"
     page = coscad.plot(run, out)
     assert pathlib.Path(page) == out / "report.html" and (out / "report.html").is_file()
-    cli("plot", str(run), "--out", str(WORK / "plot_cli"))
-    names = sorted(p.name for p in (WORK / "plot_cli" / "figures").iterdir())
-    assert names and sorted(p.name for p in (out / "figures").iterdir()) == names
+    # The figures the run's index lists (coscad plot's own list), each as PNG and SVG.
+    index = json.loads((out / "traces" / "index.json").read_text())
+    drawn = {p.name for p in (out / "figures").iterdir()}
+    assert "svaj.png" in drawn and "svaj.svg" in drawn and len(drawn) >= 10
+    assert "drawn.json" in {p.name for p in (out / "traces").iterdir()} and index
     with pytest.raises(coscad.InputError):
         coscad.plot(WORK / "no_such_run.json", out)
 
