@@ -190,6 +190,17 @@ class Runner {
  public:
   explicit Runner(py::object callback = py::none()) : callback_(std::move(callback)) {}
 
+  // A warning for the calling thread to raise (a RuntimeWarning), from any
+  // engine thread.
+  void post_warning(std::string text) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      warnings_.push_back(std::move(text));
+      changed_ = true;
+    }
+    wake_.notify_one();
+  }
+
   void progress(std::size_t done, std::size_t total) {
     {
       const std::lock_guard<std::mutex> lock(mutex_);
@@ -230,17 +241,20 @@ class Runner {
       for (;;) {
         bool done_now = false, changed = false;
         std::size_t done = 0, total = 0;
+        std::vector<std::string> warnings;
         {
           py::gil_scoped_release release;
           std::unique_lock<std::mutex> lock(mutex_);
           wake_.wait_for(lock, kPoll, [&] { return finished || changed_; });
           done_now = finished, changed = changed_, done = done_, total = total_;
           changed_ = false;
+          warnings.swap(warnings_);
         }
         if (!raised) {
           try {
+            for (const std::string& w : warnings) warn(w);
             if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-            if (changed && !callback_.is_none()) callback_(done, total);
+            if (changed && total > 0 && !callback_.is_none()) callback_(done, total);
           } catch (py::error_already_set& e) {
             raised.emplace(std::move(e));
             cancel = true;  // the engine stops at its next check
@@ -268,6 +282,7 @@ class Runner {
   std::condition_variable wake_;
   std::size_t done_ = 0, total_ = 0;
   bool changed_ = false;
+  std::vector<std::string> warnings_;
 };
 
 py::tuple simulate(const std::string& path, const py::object& object, const std::vector<std::string>& sets) {
@@ -277,18 +292,17 @@ py::tuple simulate(const std::string& path, const py::object& object, const std:
   std::optional<coscad::Setup> setup;
   std::string warning;
   Runner runner;
-  runner.run([&] {
-    setup = coscad::resolve(coscad::case_from_inputs(path, given, sets));
-    p.case_ms = watch.lap();
-    warning = coscad::rk4_stability_warning(*setup);
-    p.stability_ms = watch.lap();
-  });
-  warn(warning);  // before the run, as the CLI prints it (the GIL is needed for it)
-  const double warn_ms = watch.lap();
   coscad::SimulationResult r;
   coscad::TraceColumns t;
   json j;
   runner.run([&] {
+    setup = coscad::resolve(coscad::case_from_inputs(path, given, sets));
+    p.case_ms = watch.lap();
+    warning = coscad::rk4_stability_warning(*setup);
+    // Raised as the run starts, as the CLI prints it before the run (a
+    // warning filter that makes it an error stops the run).
+    if (!warning.empty()) runner.post_warning(warning);
+    p.stability_ms = watch.lap();
     r = coscad::simulate(*setup);
     p.simulate_ms = watch.lap();
     p.run_ms = r.wall_time_s * 1e3;
@@ -312,7 +326,7 @@ py::tuple simulate(const std::string& path, const py::object& object, const std:
   }
   p.arrays_ms = watch.lap();
   py::object document = to_python(j);
-  p.document_ms = watch.lap() + warn_ms;
+  p.document_ms = watch.lap();
   p.total_ms = p.case_ms + p.stability_ms + p.simulate_ms + p.json_ms + p.trace_ms + p.arrays_ms + p.document_ms;
   last_profile = p;
   return py::make_tuple(std::move(document), std::move(trace));
