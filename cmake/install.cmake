@@ -86,6 +86,7 @@ if(NOT _coscad_changelog_top MATCHES "^coscad \\(([^()-]+)-([0-9][^() ]*)\\) ")
     "\"coscad (<version>-<revision>) <distribution>; urgency=...\", got \"${_coscad_changelog_top}\"")
 endif()
 set(CPACK_COSCAD_CHANGELOG_UPSTREAM_VERSION ${CMAKE_MATCH_1})  # for cpack_checks.cmake
+set(CPACK_COSCAD_ISA ${COSCAD_ISA})  # for cpack_checks.cmake: amd64 packages are baseline x86-64
 set(CPACK_DEBIAN_PACKAGE_RELEASE ${CMAKE_MATCH_2})
 # changelog.Debian.gz and the manual page as Debian makes them: gzip -9n (no
 # name, no time stamp, so the same bytes every build).
