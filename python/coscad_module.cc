@@ -5,8 +5,9 @@
 // and per-realisation criteria come as NumPy arrays. Every call releases the
 // GIL: from resolving the case (after the Python inputs are read) to the
 // finished JSON and trace, which are converted once it is taken back.
-// The engine's work runs on a thread of its own while the calling thread
-// waits (Runner): every 20 ms, or when progress is made, it takes the GIL
+// The engine's work runs on an engine thread of the calling thread's own,
+// kept between calls (EngineThread), while the calling thread waits
+// (Runner): every 20 ms, or when progress is made, it takes the GIL
 // back to run Python's signal handlers (Ctrl-C) and the progress callback;
 // an exception from either cancels the run (engine/cancel.h) and is raised
 // once the engine's threads have stopped.
@@ -32,6 +33,8 @@
 #include <thread>
 #include <utility>
 #include <vector>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
@@ -181,11 +184,78 @@ class Stopwatch {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-// Runs engine work on a thread of its own while the calling thread waits
-// without the GIL; see the header comment. progress(done, total) may be
-// called from any engine thread: the latest pair is handed to the Python
-// callback on the calling thread (with the GIL held), so a callback sees
-// done increase but not necessarily every value, and always the last.
+// The engine thread of a calling thread, started at its first call and
+// kept: a thread started per call cost about 0.1 ms (the start, and a malloc
+// arena that is cold again every time) on the 3 ms basic case. Each Python
+// thread has its own, so calls from several Python threads still run side
+// by side. The thread waits for a task, runs it and waits again; it is
+// stopped and joined when its calling thread ends (at exit for the main
+// thread).
+class EngineThread {
+ public:
+  ~EngineThread() {
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_one();
+    if (thread_ && pid_ == ::getpid()) thread_->join();
+    else static_cast<void>(thread_.release());  // none, or the parent's before a fork()
+  }
+
+  // Runs task on the engine thread; returns at once. One task at a time:
+  // the caller waits for the task's own completion signal before the next.
+  void post(std::function<void()> task) {
+    // In a child of fork() the engine thread was not copied: start another
+    // (the parent's handle is left alone, it names no thread here).
+    if (thread_ && pid_ != ::getpid()) static_cast<void>(thread_.release());
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      task_ = std::move(task);
+      pending_ = true;
+    }
+    if (!thread_) {
+      pid_ = ::getpid();
+      thread_ = std::make_unique<std::thread>([this] { loop(); });
+    }
+    wake_.notify_one();
+  }
+
+  static EngineThread& of_this_thread() {
+    thread_local EngineThread engine;
+    return engine;
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      std::function<void()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [&] { return pending_ || stop_; });
+        if (!pending_) return;
+        task = std::move(task_);
+        pending_ = false;
+      }
+      task();
+    }
+  }
+
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::function<void()> task_;
+  bool pending_ = false, stop_ = false;
+  std::unique_ptr<std::thread> thread_;
+  pid_t pid_ = 0;  // the process that started thread_
+};
+
+// Runs engine work on the calling thread's engine thread while the calling
+// thread waits without the GIL; see the header comment. progress(done,
+// total) may be called from any engine thread: the latest pair is handed to
+// the Python callback on the calling thread (with the GIL held), so a
+// callback sees done increase but not necessarily every value, and always
+// the last. What the engine thread touches after the work has ended (the
+// completion signal) is shared, so the Runner may go as soon as it is seen.
 class Runner {
  public:
   explicit Runner(py::object callback = py::none()) : callback_(std::move(callback)) {}
@@ -194,22 +264,22 @@ class Runner {
   // engine thread.
   void post_warning(std::string text) {
     {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      warnings_.push_back(std::move(text));
-      changed_ = true;
+      const std::lock_guard<std::mutex> lock(s_->mutex);
+      s_->warnings.push_back(std::move(text));
+      s_->changed = true;
     }
-    wake_.notify_one();
+    s_->wake.notify_one();
   }
 
   void progress(std::size_t done, std::size_t total) {
     {
-      const std::lock_guard<std::mutex> lock(mutex_);
+      const std::lock_guard<std::mutex> lock(s_->mutex);
       // Worker threads may report out of order (parallel_for counts, then
       // takes its lock): the callback sees done only grow.
-      if (done < done_ && total == total_) return;
-      done_ = done, total_ = total, changed_ = true;
+      if (done < s_->done && total == s_->total) return;
+      s_->done = done, s_->total = total, s_->changed = true;
     }
-    wake_.notify_one();
+    s_->wake.notify_one();
   }
 
   std::function<void(std::size_t, std::size_t)> progress_hook() {
@@ -222,20 +292,26 @@ class Runner {
   void run(Work&& work) {
     std::atomic<bool> cancel{false};
     std::exception_ptr error;
-    bool finished = false;
-    std::thread worker([&] {
-      const coscad::CancelScope scope(&cancel);
-      try {
-        work();
-      } catch (...) {
-        error = std::current_exception();
-      }
+    EngineThread::of_this_thread().post([&work, &cancel, &error, shared = s_] {
       {
-        const std::lock_guard<std::mutex> lock(mutex_);
-        finished = true;
+        const coscad::CancelScope scope(&cancel);
+        try {
+          work();
+        } catch (...) {
+          error = std::current_exception();
+        }
       }
-      wake_.notify_one();
+      // The last use of the caller's state: once finished is seen, run()
+      // returns and the Runner, work and error may be gone.
+      const std::lock_guard<std::mutex> lock(shared->mutex);
+      shared->finished = true;
+      shared->wake.notify_one();
     });
+    const auto wait_finished = [&] {
+      py::gil_scoped_release release;
+      std::unique_lock<std::mutex> lock(s_->mutex);
+      s_->wake.wait(lock, [&] { return s_->finished; });
+    };
     std::optional<py::error_already_set> raised;
     try {
       for (;;) {
@@ -244,11 +320,11 @@ class Runner {
         std::vector<std::string> warnings;
         {
           py::gil_scoped_release release;
-          std::unique_lock<std::mutex> lock(mutex_);
-          wake_.wait_for(lock, kPoll, [&] { return finished || changed_; });
-          done_now = finished, changed = changed_, done = done_, total = total_;
-          changed_ = false;
-          warnings.swap(warnings_);
+          std::unique_lock<std::mutex> lock(s_->mutex);
+          s_->wake.wait_for(lock, kPoll, [&] { return s_->finished || s_->changed; });
+          done_now = s_->finished, changed = s_->changed, done = s_->done, total = s_->total;
+          s_->changed = false;
+          warnings.swap(s_->warnings);
         }
         if (!raised) {
           try {
@@ -264,25 +340,24 @@ class Runner {
       }
     } catch (...) {
       cancel = true;
-      {
-        py::gil_scoped_release release;
-        worker.join();
-      }
+      wait_finished();
       throw;
     }
-    worker.join();
     if (raised) throw std::move(*raised);
     if (error) std::rethrow_exception(error);
   }
 
  private:
   static constexpr std::chrono::milliseconds kPoll{20};
+  struct Shared {
+    std::mutex mutex;
+    std::condition_variable wake;
+    std::size_t done = 0, total = 0;
+    bool changed = false, finished = false;
+    std::vector<std::string> warnings;
+  };
   py::object callback_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::size_t done_ = 0, total_ = 0;
-  bool changed_ = false;
-  std::vector<std::string> warnings_;
+  std::shared_ptr<Shared> s_ = std::make_shared<Shared>();
 };
 
 py::tuple simulate(const std::string& path, const py::object& object, const std::vector<std::string>& sets) {
