@@ -185,7 +185,7 @@ LiftValues TableCurve::at(double theta) const {
 }
 
 LiftValues TableCurve::spline_values(double theta, const SplineValue& v) const {
-  if (spline_->degree() != 3) return {v.s, v.ds, v.d2s, spline_->third_derivative(theta)};
+  if (spline_->degree() != 3) return {v.s, v.ds, v.d2s, v.d3s};  // the quintic's own, from the same interval
   // d3s: 6 d_i of the interval (0 beyond the ends, where the curve is a line or at rest).
   const auto k = spline_->knots();
   double w = theta;

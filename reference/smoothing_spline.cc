@@ -265,7 +265,8 @@ SplineValue SmoothingSpline::at(double x) const {
   if (!e_.empty()) {
     return {a_[i] + t * (b_[i] + t * (c_[i] + t * (d_[i] + t * (e_[i] + t * f_[i])))),
             b_[i] + t * (2.0 * c_[i] + t * (3.0 * d_[i] + t * (4.0 * e_[i] + t * 5.0 * f_[i]))),
-            2.0 * c_[i] + t * (6.0 * d_[i] + t * (12.0 * e_[i] + t * 20.0 * f_[i]))};
+            2.0 * c_[i] + t * (6.0 * d_[i] + t * (12.0 * e_[i] + t * 20.0 * f_[i])),
+            i + 1 < x_.size() ? 6.0 * d_[i] + t * (24.0 * e_[i] + t * 60.0 * f_[i]) : 0.0};
   }
   return {a_[i] + t * (b_[i] + t * (c_[i] + t * d_[i])),
           b_[i] + t * (2.0 * c_[i] + 3.0 * t * d_[i]),

@@ -79,6 +79,7 @@ struct SplineValue {
   double s;    // S(x)
   double ds;   // S'(x)
   double d2s;  // S''(x)
+  double d3s = 0.0;  // S'''(x) of a quintic fit (the cubic fits leave it 0: third_derivative())
 };
 
 class SmoothingSpline {
