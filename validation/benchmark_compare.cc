@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -25,19 +26,28 @@ struct Trace {
 
 const std::vector<std::string> kTraceColumns = {"follower_accel_m_per_s2", "contact_force_N", "cam_torque_N_m"};
 
+// The kinematic tier's columns (tier-spec: any subset may be submitted).
+const std::vector<std::string> kKinematicColumns = {
+    "lift_m",          "velocity_m_per_s",         "acceleration_m_per_s2",         "jerk_m_per_s3",
+    "pressure_angle_deg", "pitch_radius_of_curvature_m", "surface_radius_of_curvature_m", "pitch_x_m",
+    "pitch_y_m",       "surface_x_m",              "surface_y_m"};
+
 // A column of lengths in millimetres where the kit wants metres:
-// "follower_accel_mm_per_s2" for "follower_accel_m_per_s2".
+// "follower_accel_mm_per_s2" for "follower_accel_m_per_s2", "lift_mm" for
+// "lift_m".
 std::string millimetre_twin(const std::string& name) {
+  if (name.size() > 2 && name.compare(name.size() - 2, 2, "_m") == 0) return name + "m";
   const std::size_t at = name.find("_m_");
   return at == std::string::npos ? "" : name.substr(0, at) + "_mm_" + name.substr(at + 3);
 }
 
 std::string where(const fs::path& path, int line) { return path.string() + ":" + std::to_string(line); }
 
-// Reads the named columns (and cam_angle_deg) of a CSV with a header line
-// and optional '#' comments; throws InputError with the file, the line and
-// the problem.
-Trace read_trace(const fs::path& path) {
+// Reads the columns `required` (and cam_angle_deg), and those of
+// `optional` that the header has, of a CSV with a header line and optional
+// '#' comments; throws InputError with the file, the line and the problem.
+Trace read_trace(const fs::path& path, const std::vector<std::string>& required = kTraceColumns,
+                 const std::vector<std::string>& optional = {}) {
   std::ifstream in(path);
   if (!in || !fs::is_regular_file(path)) throw_input_error(path.string(), "a readable trace CSV", "no such readable file");
   Trace t;
@@ -51,8 +61,26 @@ Trace read_trace(const fs::path& path) {
     const std::vector<std::string>& cells = row.fields;
     if (header.empty()) {
       header = cells;
-      std::vector<std::string> needed = kTraceColumns;
+      std::vector<std::string> needed = required;
       needed.insert(needed.begin(), "cam_angle_deg");
+      bool any_optional = optional.empty();
+      for (const std::string& name : optional) {
+        if (std::find(header.begin(), header.end(), name) != header.end()) {
+          any_optional = true;
+          continue;
+        }
+        const std::string mm = millimetre_twin(name);
+        if (!mm.empty() && std::find(header.begin(), header.end(), mm) != header.end()) {
+          throw_input_error(where(path, number) + ": header", "the column " + name + " in metres",
+                            "the column " + mm + " in millimetres");
+        }
+      }
+      if (!any_optional) {
+        std::string list;
+        for (const std::string& name : optional) list += (list.empty() ? "" : ", ") + name;
+        throw_input_error(where(path, number) + ": header", "at least one of the columns " + list,
+                          "none of them");
+      }
       for (const std::string& name : needed) {
         if (std::find(header.begin(), header.end(), name) != header.end()) continue;
         const std::string mm = millimetre_twin(name);
@@ -77,7 +105,8 @@ Trace read_trace(const fs::path& path) {
     }
     for (std::size_t i = 0; i < header.size(); ++i) {
       const bool is_angle = header[i] == "cam_angle_deg";
-      const bool is_wanted = std::find(kTraceColumns.begin(), kTraceColumns.end(), header[i]) != kTraceColumns.end();
+      const bool is_wanted = std::find(required.begin(), required.end(), header[i]) != required.end() ||
+                             std::find(optional.begin(), optional.end(), header[i]) != optional.end();
       if (!is_angle && !is_wanted) continue;
       double x = 0.0;
       try {
@@ -180,10 +209,225 @@ void add_check(BenchmarkCaseSummary& s, TableResult& out, const CheckResult& c, 
   out.checks.push_back(c);
 }
 
-void score_case(const std::string& name, const fs::path& bench, const fs::path& results, TableResult& out,
-                BenchmarkCaseSummary& summary) {
+// j[key], or null when j is not an object or lacks it (a reduced tier's
+// reference may have no grid criteria, say).
+const nlohmann::json& member(const nlohmann::json& j, const std::string& key) {
+  static const nlohmann::json none;
+  if (!j.is_object()) return none;
+  const auto it = j.find(key);
+  return it == j.end() ? none : *it;
+}
+
+CheckResult make_check(const std::string& name, const std::string& what, const std::string& provenance,
+                       const Tolerance& t) {
+  CheckResult c;
+  c.id = name + "." + what;
+  c.suite = "benchmark";
+  c.quantity = what;
+  c.provenance = provenance;
+  c.tolerance = t;
+  return c;
+}
+
+// A number against the reference under |x - r| <= max(atol, rtol |r|).
+void number_check(BenchmarkCaseSummary& summary, TableResult& out, CheckResult c, double ref_value,
+                  std::optional<double> x, const std::string& uncertainty = "") {
+  c.reference = fmt(ref_value) + uncertainty;
+  std::optional<double> share;
+  if (x) {
+    c.computed = fmt(*x);
+    if (ref_value != 0.0) c.relative_deviation = (*x - ref_value) / std::abs(ref_value);
+    c.passed = within(*x, ref_value, c.tolerance);
+    const double allowed = std::max(c.tolerance.atol, c.tolerance.rtol * std::abs(ref_value));
+    share = allowed > 0.0 ? std::abs(*x - ref_value) / allowed : (*x == ref_value ? 0.0 : INFINITY);
+  } else {
+    c.computed = "missing";
+  }
+  add_check(summary, out, c, share);
+}
+
+// The reduced tiers' own quantities (tier-spec): the flights of the
+// reported cycle flight by flight, the separation speed and the residual
+// vibration on the dwell after the rise; each where the reference has it.
+void score_reduced(const std::string& name, const nlohmann::json& ref_json, const nlohmann::json& sub,
+                   TableResult& out, BenchmarkCaseSummary& summary) {
   const BenchmarkTolerances& tol = benchmark_tolerances();
-  const Trace ref = read_trace(bench / "reference" / (name + ".csv"));
+  const std::string prov = "data/benchmark/reference/" + name + ".json, ";
+  const nlohmann::json& ref_flights = member(ref_json, "flights");
+  if (ref_flights.is_array()) {
+    const nlohmann::json& got = member(sub, "flights");
+    if (!got.is_array()) {
+      summary.not_submitted.push_back("flights");
+    } else if (ref_flights.empty() || got.empty()) {
+      CheckResult c = make_check(name, "flights.count", prov + "flights", tol.exact);
+      c.quantity = "number of flights";
+      c.reference = std::to_string(ref_flights.size());
+      c.computed = std::to_string(got.size());
+      c.passed = ref_flights.size() == got.size();
+      add_check(summary, out, c, std::nullopt);
+    } else {
+      const std::size_t n = std::min(ref_flights.size(), got.size());
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::string f = "flights." + std::to_string(i + 1) + ".";
+        for (const auto& [q, t] : {std::pair{"lift_off.cam_angle_deg", tol.lift_off_angle},
+                                   std::pair{"duration_deg", tol.flight_duration},
+                                   std::pair{"separation_max_m", tol.separation_max},
+                                   std::pair{"recontact_velocity_m_per_s", tol.recontact_velocity}}) {
+          const std::optional<double> r = number_at(ref_flights[i], q);
+          if (!r) continue;
+          number_check(summary, out, make_check(name, f + q, prov + "flights", t), *r, number_at(got[i], q));
+        }
+      }
+      for (std::size_t i = n; i < ref_flights.size(); ++i) {
+        summary.not_submitted.push_back("flights." + std::to_string(i + 1));
+      }
+    }
+  }
+  if (const std::optional<double> r = number_at(ref_json, "separation_speed_rpm")) {
+    if (const std::optional<double> x = number_at(sub, "separation_speed_rpm")) {
+      number_check(summary, out, make_check(name, "separation_speed_rpm", prov + "separation_speed_rpm",
+                                            tol.separation_speed),
+                   *r, x);
+    } else {
+      summary.not_submitted.push_back("separation_speed_rpm");
+    }
+  }
+  const nlohmann::json& vib = member(ref_json, "residual_vibration");
+  if (vib.is_object()) {
+    for (const auto& [q, t] : {std::pair{"amplitude_m", tol.vibration_amplitude},
+                               std::pair{"frequency_Hz", tol.vibration_frequency}}) {
+      const std::optional<double> r = number_at(vib, q);
+      if (!r) continue;
+      const std::optional<double> x = number_at(member(sub, "residual_vibration"), q);
+      if (!x) {
+        summary.not_submitted.push_back(std::string("residual_vibration.") + q);
+        continue;
+      }
+      number_check(summary, out, make_check(name, std::string("residual_vibration.") + q,
+                                            prov + "residual_vibration", t),
+                   *r, x);
+    }
+  }
+}
+
+void read_cost(const nlohmann::json& sub, BenchmarkCaseSummary& summary) {
+  // Cost, as the tool reports it: a "cost" object, or coscad's "solver".
+  const nlohmann::json& cost = sub.contains("cost") ? sub["cost"] : sub.contains("solver") ? sub["solver"] : sub;
+  summary.cpu_time_s = number_at(cost, "cpu_time_s");
+  if (!summary.cpu_time_s) summary.cpu_time_s = number_at(cost, "wall_time_s");
+  summary.steps = number_at(cost, "steps");
+  summary.rhs_evaluations = number_at(cost, "rhs_evaluations");
+}
+
+// The kinematic tier: every submitted column against the reference's, at
+// the reference's angles (the submission interpolated linearly), RMS and
+// largest difference over the reference column's largest |value| (for a
+// column that is zero throughout, the jerk of constant-acceleration motion,
+// the acceleration's scale times w). The columns that step where the
+// program's pieces meet are not scored at those angles
+// (sampling.breaks_deg): the value there is one side's by convention.
+void score_kinematic_case(const std::string& name, const fs::path& bench, const fs::path& results,
+                          TableResult& out, BenchmarkCaseSummary& summary) {
+  const BenchmarkTolerances& tol = benchmark_tolerances();
+  const Trace ref = read_trace(bench / "reference" / (name + ".csv"), kKinematicColumns);
+  const nlohmann::json ref_json = read_json(bench / "reference" / (name + ".json"));
+  const fs::path csv = results / (name + ".csv");
+  const fs::path json_path = results / (name + ".json");
+  if (fs::exists(json_path)) {
+    try {
+      read_cost(read_json(json_path), summary);
+    } catch (const InputError& e) {
+      CheckResult c = make_check(name, "cost", "the submission's " + name + ".json", tol.exact);
+      c.reference = "present";
+      c.computed = e.what();
+      add_check(summary, out, c, std::nullopt);
+    }
+  }
+  summary.sampling = "kit grid";
+  Trace got;
+  try {
+    if (!fs::exists(csv)) throw_input_error(csv.string(), "the kinematic columns of the case", "no such file");
+    got = read_trace(csv, {}, kKinematicColumns);
+    check_coverage(csv, got, ref);
+  } catch (const InputError& e) {
+    CheckResult c = make_check(name, "trace", "data/benchmark/reference/" + name, tol.exact);
+    c.reference = "present";
+    c.computed = e.what();
+    add_check(summary, out, c, std::nullopt);
+    return;
+  }
+  std::vector<double> breaks;
+  for (const auto& b : member(member(ref_json, "sampling"), "breaks_deg")) breaks.push_back(b.get<double>());
+  std::vector<std::string> one_sided;
+  for (const auto& c : member(member(ref_json, "sampling"), "one_sided_at_breaks")) {
+    one_sided.push_back(c.get<std::string>());
+  }
+  const double omega = number_at(member(ref_json, "case"), "speed_rpm").value_or(0.0) * 2.0 * std::numbers::pi / 60.0;
+  auto scale_of = [&](const std::string& column) {
+    double scale = 0.0;
+    for (double v : ref.columns.at(column)) scale = std::max(scale, std::abs(v));
+    return scale;
+  };
+  for (const std::string& column : kKinematicColumns) {
+    if (!got.columns.count(column)) {
+      summary.not_submitted.push_back(column);
+      continue;
+    }
+    const std::vector<double>& r = ref.columns.at(column);
+    double scale = scale_of(column);
+    std::string scale_note = "scale " + fmt(scale);
+    if (scale == 0.0 && column == "jerk_m_per_s3") {
+      scale = scale_of("acceleration_m_per_s2") * omega;
+      scale_note = "zero throughout; scale " + fmt(scale) + " = acceleration scale x w";
+    }
+    const bool skip_breaks = std::find(one_sided.begin(), one_sided.end(), column) != one_sided.end();
+    double sq = 0.0, worst = 0.0, gmax = 0.0;
+    std::size_t used = 0, skipped = 0;
+    for (std::size_t i = 0; i < ref.angle.size(); ++i) {
+      if (skip_breaks && std::any_of(breaks.begin(), breaks.end(),
+                                     [&](double b) { return std::abs(ref.angle[i] - b) < 1e-6; })) {
+        ++skipped;
+        continue;
+      }
+      const double g = interpolate(got.angle, got.columns.at(column), ref.angle[i]);
+      gmax = std::max(gmax, std::abs(g));
+      const double d = g - r[i];
+      sq += d * d;
+      worst = std::max(worst, std::abs(d));
+      ++used;
+    }
+    if (scale > 0.0 && gmax / scale > 300.0 && gmax / scale < 3000.0) {
+      CheckResult c = make_check(name, "trace." + column + ".units", "data/benchmark/reference/" + name + ".csv",
+                                 tol.exact);
+      c.reference = "largest |value| near " + fmt(scale);
+      c.computed = fmt(gmax) + ", about 1000 times larger: millimetres where metres are expected";
+      add_check(summary, out, c, std::nullopt);
+      continue;
+    }
+    const double rms = std::sqrt(sq / static_cast<double>(std::max<std::size_t>(used, 1)));
+    for (const auto& [norm, value, t] :
+         {std::tuple{"rms", rms, tol.kinematic_rms}, std::tuple{"max", worst, tol.kinematic_max}}) {
+      CheckResult c = make_check(name, "trace." + column + "." + norm, "data/benchmark/reference/" + name + ".csv",
+                                 t);
+      c.quantity = std::string(norm) + " |difference| of " + column;
+      c.reference = "0 (" + scale_note + (skipped ? ", " + std::to_string(skipped) + " break samples not scored" : "") +
+                    ")";
+      c.computed = fmt(value);
+      c.relative_deviation = scale > 0.0 ? value / scale : 0.0;
+      c.passed = value <= t.rtol * scale;
+      add_check(summary, out, c, scale > 0.0 ? value / (t.rtol * scale) : 0.0);
+    }
+  }
+}
+
+// `subset`: a reduced tier, where a submission may omit the traces or any
+// criterion (listed as not submitted), and the reference may lack them.
+void score_case(const std::string& name, const fs::path& bench, const fs::path& results, TableResult& out,
+                BenchmarkCaseSummary& summary, bool subset) {
+  const BenchmarkTolerances& tol = benchmark_tolerances();
+  const fs::path ref_csv = bench / "reference" / (name + ".csv");
+  const bool ref_has_trace = !subset || fs::exists(ref_csv);
+  const Trace ref = ref_has_trace ? read_trace(ref_csv) : Trace{};
   const nlohmann::json ref_json = read_json(bench / "reference" / (name + ".json"));
   auto problem = [&](const std::string& what, const std::string& why) {
     CheckResult c;
@@ -199,7 +443,10 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
   const fs::path csv = results / (name + ".csv");
   Trace got;
   bool have_trace = false;
-  try {
+  if (!ref_has_trace) {
+  } else if (subset && !fs::exists(csv)) {
+    summary.not_submitted.push_back("traces");
+  } else try {
     got = read_trace(csv);
     check_coverage(csv, got, ref);
     check_units(csv, got, ref);
@@ -236,21 +483,21 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
   }
   const fs::path json_path = results / (name + ".json");
   nlohmann::json sub;
+  if (subset && !fs::exists(json_path)) {
+    summary.not_submitted.push_back(name + ".json (criteria, flights, separation speed, vibration)");
+    return;
+  }
   try {
     sub = read_json(json_path);
   } catch (const InputError& e) {
     problem("criteria", e.what());
     return;
   }
-  // Cost, as the tool reports it: a "cost" object, or coscad's "solver".
-  const nlohmann::json& cost = sub.contains("cost") ? sub["cost"] : sub.contains("solver") ? sub["solver"] : sub;
-  summary.cpu_time_s = number_at(cost, "cpu_time_s");
-  if (!summary.cpu_time_s) summary.cpu_time_s = number_at(cost, "wall_time_s");
-  summary.steps = number_at(cost, "steps");
-  summary.rhs_evaluations = number_at(cost, "rhs_evaluations");
+  read_cost(sub, summary);
+  if (subset) score_reduced(name, ref_json, sub, out, summary);
   // Derived values, when submitted: what a port checks first.
   if (sub.contains("derived") && ref_json.contains("derived")) {
-    for (const auto& [key, r] : ref_json["derived"].items()) {
+    for (const auto& [key, r] : member(ref_json, "derived").items()) {
       if (!r.is_number()) continue;
       const std::optional<double> x = number_at(sub["derived"], key);
       CheckResult c;
@@ -277,8 +524,8 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
   const bool kit_grid = have_trace && on_kit_grid(got, ref);
   const nlohmann::json& criteria = own_extrema ? sub["extrema"] : sub.contains("criteria") ? sub["criteria"] : sub;
   const bool use_grid = !own_extrema && kit_grid;
-  const nlohmann::json& ref_numbers = use_grid ? ref_json["criteria"] : ref_json["extrema"];
-  const nlohmann::json& ref_uncertainty = ref_json["uncertainty"][use_grid ? "criteria" : "extrema"];
+  const nlohmann::json& ref_numbers = member(ref_json, use_grid ? "criteria" : "extrema");
+  const nlohmann::json& ref_uncertainty = member(member(ref_json, "uncertainty"), use_grid ? "criteria" : "extrema");
   summary.sampling = use_grid ? "kit grid" : "extrema";
   const std::string basis = use_grid ? "criteria (0.1 deg kit grid)" : "extrema (dense output)";
   const std::vector<std::pair<std::string, Tolerance>> names = {
@@ -289,8 +536,14 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
       {"jump.rise", tol.exact},                      {"jump.return", tol.exact}};
   for (const auto& [q, t0] : names) {
     const bool is_jump = q.rfind("jump.", 0) == 0;
-    const nlohmann::json* r = json_at(is_jump ? ref_json["criteria"] : ref_numbers, q);
+    const nlohmann::json* r = json_at(is_jump ? member(ref_json, "criteria") : ref_numbers, q);
     if (!r) continue;  // not defined for this program (no upper dwell, say)
+    const nlohmann::json* given =
+        json_at(is_jump && own_extrema && sub.contains("criteria") ? sub["criteria"] : criteria, q);
+    if (subset && !given) {
+      summary.not_submitted.push_back("criteria." + q);
+      continue;
+    }
     const nlohmann::json* v = json_at(is_jump && own_extrema && sub.contains("criteria") ? sub["criteria"] : criteria, q);
     CheckResult c;
     c.id = name + ".criteria." + q;
@@ -337,8 +590,31 @@ const BenchmarkTolerances& benchmark_tolerances() {
       {0.0, 0.0, "the same verdict"},
       {1e-4, 0.0, "derived values within 0.01 %: closed forms and a quadrature of the profile (coscad's and the "
                   "independent Python model's agree within 1e-12)"},
-      15.0};
+      15.0,
+      {0.0, 0.1, "lift-off angle within 0.1 deg, one step of the kit's output grid: a time-stepping impact engine "
+                 "sees the lift-off within its step; event-locating solvers agree within 1e-4 deg"},
+      {0.01, 0.1, "flight duration within 1 % or 0.1 deg: both ends located, each within the lift-off's "
+                  "tolerance"},
+      {0.02, 0.0, "largest separation within 2 %: the top of the free flight, second order in the lift-off's "
+                  "error"},
+      {0.02, 0.0, "re-contact velocity within 2 %: the gap's slope where it closes, first order in the "
+                  "re-contact angle's error on a steep approach"},
+      {0.005, 0.0, "separation speed within 0.5 %: at least 10 times the reference's bisection resolution "
+                   "(its sampling) and 5 times the 0.1 % agreement of an impact engine on a rigid cam"},
+      {0.02, 0.0, "residual vibration amplitude within 2 %: a peak of a lightly damped oscillation on the "
+                  "dwell, sampled by the tool's own grid"},
+      {0.01, 0.0, "residual vibration frequency within 1 %: from the zero crossings over the whole dwell"},
+      {1e-5, 0.0, "kinematic column RMS difference within 1e-5 of its largest |value|: closed forms (or the "
+                  "table's interpolating spline) in double precision agree within 1e-12; an export written to "
+                  "6 significant digits is well inside, a wrong constant or sign of a law is not"},
+      {1e-4, 0.0, "kinematic column largest difference within 1e-4 of its largest |value|: the same, one "
+                  "sample at a time"}};
   return t;
+}
+
+const std::vector<std::string>& benchmark_tiers() {
+  static const std::vector<std::string> tiers = {"full", "one_mass", "two_mass", "kinematics"};
+  return tiers;
 }
 
 BenchmarkComparison compare_with_benchmark(const std::string& benchmark_dir, const std::string& results_dir,
@@ -359,12 +635,27 @@ BenchmarkComparison compare_with_benchmark(const std::string& benchmark_dir, con
   for (const std::string& n : names) {
     BenchmarkCaseSummary s;
     s.name = n;
+    // The reference names its tier (tier-spec); a kit file without one is
+    // a broken kit, not a full-tier case by default.
+    const fs::path ref_path = bench / "reference" / (n + ".json");
+    const nlohmann::json ref = read_json(ref_path);
+    const nlohmann::json& tier = member(ref, "tier");
+    const auto& tiers = benchmark_tiers();
+    if (!tier.is_string() || std::find(tiers.begin(), tiers.end(), tier.get<std::string>()) == tiers.end()) {
+      throw_input_error(ref_path.string() + ": tier", "one of full one_mass two_mass kinematics",
+                        tier.is_null() ? "no tier" : tier.dump());
+    }
+    s.tier = tier.get<std::string>();
     const fs::path dir(results_dir);
     s.submitted = fs::exists(dir / (n + ".csv")) || fs::exists(dir / (n + ".json"));
     if (s.submitted || require_all) {
-      TableResult t{n, "benchmark case " + n, "benchmark", "cases/" + n + ".toml", {}};
+      TableResult t{n, "benchmark case " + n + " (" + s.tier + " tier)", "benchmark", "cases/" + n + ".toml", {}};
       if (s.submitted) {
-        score_case(n, bench, dir, t, s);
+        if (s.tier == "kinematics") {
+          score_kinematic_case(n, bench, dir, t, s);
+        } else {
+          score_case(n, bench, dir, t, s, s.tier != "full");
+        }
       } else {
         CheckResult c;
         c.id = n + ".submitted";
@@ -379,6 +670,31 @@ BenchmarkComparison compare_with_benchmark(const std::string& benchmark_dir, con
       out.tables.push_back(std::move(t));
     }
     out.cases.push_back(std::move(s));
+  }
+  for (const std::string& tier : benchmark_tiers()) {
+    BenchmarkTierSummary ts;
+    ts.tier = tier;
+    auto add = [](std::optional<double>& sum, const std::optional<double>& v) {
+      if (v) sum = sum.value_or(0.0) + *v;
+    };
+    for (const BenchmarkCaseSummary& c : out.cases) {
+      if (c.tier != tier) continue;
+      ++ts.cases;
+      if (!c.submitted) {
+        if (require_all) ++ts.failed;
+        continue;
+      }
+      ++ts.submitted;
+      ++(c.failed ? ts.failed : ts.passed);
+      if (c.largest_tolerance_share && *c.largest_tolerance_share > ts.largest_tolerance_share.value_or(-1.0)) {
+        ts.largest_tolerance_share = c.largest_tolerance_share;
+        ts.worst_case = c.name;
+      }
+      add(ts.cpu_time_s, c.cpu_time_s);
+      add(ts.steps, c.steps);
+      add(ts.rhs_evaluations, c.rhs_evaluations);
+    }
+    if (ts.cases) out.tiers.push_back(ts);
   }
   return out;
 }

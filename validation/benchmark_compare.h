@@ -13,6 +13,15 @@
 // compared with the extrema. Every comparison is a CheckResult, so the
 // report and the exit status work as for validate. The sampling and the
 // extrema are defined in docs/model.md section 12.1.
+//
+// Each reference names its tier (data/benchmark/README.md, "Tiers"):
+// `full` (the seven-degree-of-freedom model), `one_mass` and `two_mass`
+// (the reduced models: scored as the full tier where the reference has the
+// quantity, plus the flights, the separation speed and the residual
+// vibration), and `kinematics` (the program and the cam's geometry: each
+// submitted column's RMS and largest difference against the reference's
+// scale). A reduced or kinematic submission may give any subset of the
+// quantities; what it omits is listed as not submitted, not failed.
 #pragma once
 
 #include <optional>
@@ -29,12 +38,20 @@ namespace coscad {
 struct BenchmarkTolerances {
   Tolerance trace_rms, trace_max, force, rms_deviation, exact, derived;
   double zero_force_atol_N;  // where the reference force is 0 (contact lost)
+  // Reduced tiers: the flights of the reported cycle, flight by flight.
+  Tolerance lift_off_angle, flight_duration, separation_max, recontact_velocity;
+  Tolerance separation_speed;                        // coscad jump-speed's onset_rpm
+  Tolerance vibration_amplitude, vibration_frequency;  // on the dwell after the rise
+  // Kinematic tier: per column, against the reference column's largest |value|.
+  Tolerance kinematic_rms, kinematic_max;
 };
 const BenchmarkTolerances& benchmark_tolerances();
 
 // One case of a comparison, for the summary and the cost table.
 struct BenchmarkCaseSummary {
   std::string name;
+  std::string tier;                          // the reference's: full, one_mass, two_mass, kinematics
+  std::vector<std::string> not_submitted;    // quantities the reference has and the submission omits
   bool submitted = false;
   std::size_t passed = 0, failed = 0;
   std::optional<double> largest_deviation;       // largest |relative deviation| over the checks
@@ -43,10 +60,25 @@ struct BenchmarkCaseSummary {
   std::optional<double> cpu_time_s, steps, rhs_evaluations;  // as submitted
 };
 
+// One tier of the kit: its cases, how many were submitted and passed, the
+// worst share of tolerance (and its case) and the cost summed over the
+// submitted cases that report it.
+struct BenchmarkTierSummary {
+  std::string tier;
+  std::size_t cases = 0, submitted = 0, passed = 0, failed = 0;
+  std::optional<double> largest_tolerance_share;
+  std::string worst_case;
+  std::optional<double> cpu_time_s, steps, rhs_evaluations;
+};
+
 struct BenchmarkComparison {
   std::vector<TableResult> tables;           // one per scored case (id = case name)
   std::vector<BenchmarkCaseSummary> cases;   // every case of the kit, in name order
+  std::vector<BenchmarkTierSummary> tiers;   // full, one_mass, two_mass, kinematics (those with cases)
 };
+
+// The kit's tiers in the order they are reported.
+const std::vector<std::string>& benchmark_tiers();
 
 // Scores the cases with a NAME.csv or NAME.json in `results_dir`; the others
 // are "not submitted" and fail only with `require_all`. Throws InputError
