@@ -17,7 +17,10 @@
 
 #include "engine/case_file.h"
 #include "engine/json_results.h"
+#include "reference/input_error.h"
 #include "validation/benchmark_compare.h"
+
+#include <unistd.h>
 
 using namespace coscad;
 namespace fs = std::filesystem;
@@ -57,6 +60,51 @@ std::vector<fs::path> case_files() {
 
 TEST_CASE("benchmark kit: at least 15 cases") { CHECK(case_files().size() >= 15); }
 
+namespace {
+
+nlohmann::json reference_json(const std::string& name) {
+  std::ifstream in(fs::path(COSCAD_DATA_DIR) / "benchmark" / "reference" / (name + ".json"));
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace
+
+TEST_CASE("benchmark kit: every reference names its tier, the kinematic cases theirs") {
+  std::size_t kinematic = 0, full = 0;
+  for (const fs::path& p : case_files()) {
+    const std::string name = p.stem().string();
+    INFO(name);
+    const nlohmann::json ref = reference_json(name);
+    REQUIRE(ref.contains("tier"));
+    const std::string tier = ref["tier"].get<std::string>();
+    const auto& tiers = benchmark_tiers();
+    CHECK(std::find(tiers.begin(), tiers.end(), tier) != tiers.end());
+    // The file name says the tier (tier-spec), the case's analysis agrees.
+    const bool is_kinematic = name.rfind("kinematics_", 0) == 0;
+    CHECK((tier == "kinematics") == is_kinematic);
+    CHECK((ref["case"]["analysis"] == "kinematic") == is_kinematic);
+    if (name.rfind("one_mass_", 0) == 0) CHECK(tier == "one_mass");
+    if (name.rfind("two_mass_", 0) == 0) CHECK(tier == "two_mass");
+    kinematic += tier == "kinematics";
+    full += tier == "full";
+  }
+  CHECK(kinematic >= 10);
+  CHECK(full == 16);
+}
+
+TEST_CASE("benchmark kit: each case's JSON twin is its TOML file") {
+  for (const fs::path& p : case_files()) {
+    INFO(p.string());
+    fs::path twin = p;
+    twin.replace_extension(".json");
+    std::ifstream in(twin);
+    REQUIRE(in);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    // The dumps compare types too: an integer stays an integer.
+    CHECK(j.dump(1) == to_json(toml::parse_file(p.string())).dump(1));
+  }
+}
+
 TEST_CASE("benchmark kit: each case file is its resolved case") {
   for (const fs::path& p : case_files()) {
     INFO(p.string());
@@ -64,15 +112,24 @@ TEST_CASE("benchmark kit: each case file is its resolved case") {
     Case c;
     load_case_file(c, p.string());
     nlohmann::json resolved = case_to_json(c);
-    // coscad finds an inspection file beside the case file; the file names
-    // it as it is found there.
-    if (resolved["lift_error"].contains("file")) {
-      const fs::path f = resolved["lift_error"]["file"].get<std::string>();
-      CHECK(f == (p.parent_path() / written["lift_error"]["file"].get<std::string>()).lexically_normal());
-      resolved["lift_error"]["file"] = written["lift_error"]["file"];
+    // coscad finds an inspection file (or a lift table) beside the case
+    // file; the file names it as it is found there.
+    for (const auto& [table, key] : {std::pair{"lift_error", "file"}, std::pair{"program", "table_file"}}) {
+      if (resolved[table].contains(key)) {
+        const fs::path f = resolved[table][key].get<std::string>();
+        CHECK(f == (p.parent_path() / written[table][key].get<std::string>()).lexically_normal());
+        resolved[table][key] = written[table][key];
+      }
+    }
+    // Segments found in a lift table are the run's (the echo lists them;
+    // coscad finds them again from the file and refuses a list that
+    // differs): the case as loaded has none yet.
+    nlohmann::json expected = written;
+    if (written["program"].value("segments_source", "") == "found" && !resolved["program"].contains("segment")) {
+      expected["program"].erase("segment");
     }
     // The dumps compare types too: 3 and 3.0 differ.
-    CHECK(written.dump(1) == resolved.dump(1));
+    CHECK(expected.dump(1) == resolved.dump(1));
   }
 }
 
@@ -98,6 +155,9 @@ TEST_CASE("benchmark kit: each tolerance is at least 10 times the reference's un
     const std::string name = p.stem().string();
     std::ifstream in(fs::path(COSCAD_DATA_DIR) / "benchmark" / "reference" / (name + ".json"));
     const nlohmann::json ref = nlohmann::json::parse(in);
+    // A kinematic reference is closed forms in double precision (its own
+    // test: the independent submission agrees within 1e-7 of a tolerance).
+    if (ref.at("tier") == "kinematics") continue;
     const nlohmann::json& u = ref.at("uncertainty");
     for (const auto& [column, d] : u.at("trace").items()) {
       INFO(name << " trace " << column);
@@ -116,5 +176,109 @@ TEST_CASE("benchmark kit: each tolerance is at least 10 times the reference's un
         CHECK(allowed >= kMargin * unc);
       });
     }
+  }
+}
+
+namespace {
+
+// A kit folder with one hand-made reduced-tier reference (no traces, no
+// criteria: the quantities only the reduced tiers score), for the scorer's
+// tests until the kit's own one-mass references are in.
+struct ReducedFixture {
+  fs::path root = fs::temp_directory_path() / ("coscad_reduced_fixture_" + std::to_string(::getpid()));
+  fs::path kit = root / "kit", results = root / "results";
+  ReducedFixture() {
+    fs::remove_all(root);
+    fs::create_directories(kit / "cases");
+    fs::create_directories(kit / "reference");
+    fs::create_directories(results);
+    std::ofstream(kit / "cases" / "one_mass_fixture.toml") << "# a hand-made fixture: only its name is read\n";
+    std::ofstream(kit / "reference" / "one_mass_fixture.json") << R"({
+      "tier": "one_mass",
+      "flights": [
+        {"lift_off": {"cam_angle_deg": 95.89}, "duration_deg": 0.713, "separation_max_m": 6.76e-7,
+         "recontact_velocity_m_per_s": 0.0431},
+        {"lift_off": {"cam_angle_deg": 101.2}, "duration_deg": 0.2, "separation_max_m": 1.0e-7,
+         "recontact_velocity_m_per_s": 0.01}],
+      "separation_speed_rpm": 1480.0,
+      "residual_vibration": {"amplitude_m": 2.0e-6, "frequency_Hz": 2600.0}})";
+  }
+  ~ReducedFixture() { fs::remove_all(root); }
+  void submit(const std::string& json) const { std::ofstream(results / "one_mass_fixture.json") << json; }
+  BenchmarkComparison compare() const { return compare_with_benchmark(kit.string(), results.string()); }
+};
+
+const CheckResult* check_named(const BenchmarkComparison& c, const std::string& id) {
+  for (const TableResult& t : c.tables) {
+    for (const CheckResult& r : t.checks) {
+      if (r.id == id) return &r;
+    }
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+TEST_CASE("benchmark compare: the reduced tiers' flights, separation speed and residual vibration") {
+  const ReducedFixture f;
+  SECTION("the reference's own numbers pass, the tier table counts the case") {
+    f.submit(R"({"flights": [{"lift_off": {"cam_angle_deg": 95.89}, "duration_deg": 0.713,
+                 "separation_max_m": 6.76e-7, "recontact_velocity_m_per_s": 0.0431}],
+                 "separation_speed_rpm": 1480.0,
+                 "residual_vibration": {"amplitude_m": 2.0e-6, "frequency_Hz": 2600.0}})");
+    const BenchmarkComparison c = f.compare();
+    REQUIRE(c.cases.size() == 1);
+    CHECK(c.cases[0].tier == "one_mass");
+    CHECK(c.cases[0].failed == 0);
+    CHECK(c.cases[0].passed == 7);  // 4 numbers of the first flight, the speed, 2 of the vibration
+    // The second flight was not given: listed, not failed.
+    CHECK(std::find(c.cases[0].not_submitted.begin(), c.cases[0].not_submitted.end(), "flights.2") !=
+          c.cases[0].not_submitted.end());
+    REQUIRE(c.tiers.size() == 1);
+    CHECK(c.tiers[0].tier == "one_mass");
+    CHECK(c.tiers[0].passed == 1);
+  }
+  SECTION("each quantity outside its tolerance fails by name") {
+    // The stated tolerances, just outside: 0.1 deg on the lift-off angle,
+    // 0.5 % on the separation speed, 1 % on the frequency.
+    f.submit(R"({"flights": [{"lift_off": {"cam_angle_deg": 96.0}, "duration_deg": 0.713,
+                 "separation_max_m": 6.76e-7, "recontact_velocity_m_per_s": 0.0431}],
+                 "separation_speed_rpm": 1488.0,
+                 "residual_vibration": {"amplitude_m": 2.0e-6, "frequency_Hz": 2630.0}})");
+    const BenchmarkComparison c = f.compare();
+    for (const char* id : {"one_mass_fixture.flights.1.lift_off.cam_angle_deg", "one_mass_fixture.separation_speed_rpm",
+                           "one_mass_fixture.residual_vibration.frequency_Hz"}) {
+      INFO(id);
+      const CheckResult* r = check_named(c, id);
+      REQUIRE(r);
+      CHECK_FALSE(r->passed);
+    }
+    const CheckResult* inside = check_named(c, "one_mass_fixture.flights.1.duration_deg");
+    REQUIRE(inside);
+    CHECK(inside->passed);
+    CHECK(c.cases[0].failed == 3);
+  }
+  SECTION("a subset is scored; what it omits is listed as not submitted") {
+    f.submit(R"({"separation_speed_rpm": 1481.0})");
+    const BenchmarkComparison c = f.compare();
+    CHECK(c.cases[0].passed == 1);
+    CHECK(c.cases[0].failed == 0);
+    for (const char* q : {"flights", "residual_vibration.amplitude_m", "residual_vibration.frequency_Hz"}) {
+      INFO(q);
+      CHECK(std::find(c.cases[0].not_submitted.begin(), c.cases[0].not_submitted.end(), q) !=
+            c.cases[0].not_submitted.end());
+    }
+  }
+  SECTION("a flight where the reference stays in contact fails") {
+    std::ofstream(f.kit / "reference" / "one_mass_fixture.json") << R"({"tier": "one_mass", "flights": []})";
+    f.submit(R"({"flights": [{"lift_off": {"cam_angle_deg": 95.89}, "duration_deg": 0.1}]})");
+    const CheckResult* r = check_named(f.compare(), "one_mass_fixture.flights.count");
+    REQUIRE(r);
+    CHECK_FALSE(r->passed);
+  }
+  SECTION("a reference without a tier is a broken kit") {
+    std::ofstream(f.kit / "reference" / "one_mass_fixture.json") << R"({"flights": []})";
+    f.submit("{}");
+    CHECK_THROWS_AS(f.compare(), InputError);
   }
 }

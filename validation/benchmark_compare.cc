@@ -604,11 +604,10 @@ const BenchmarkTolerances& benchmark_tolerances() {
       {0.02, 0.0, "residual vibration amplitude within 2 %: a peak of a lightly damped oscillation on the "
                   "dwell, sampled by the tool's own grid"},
       {0.01, 0.0, "residual vibration frequency within 1 %: from the zero crossings over the whole dwell"},
-      {1e-5, 0.0, "kinematic column RMS difference within 1e-5 of its largest |value|: closed forms (or the "
-                  "table's interpolating spline) in double precision agree within 1e-12; an export written to "
-                  "6 significant digits is well inside, a wrong constant or sign of a law is not"},
-      {1e-4, 0.0, "kinematic column largest difference within 1e-4 of its largest |value|: the same, one "
-                  "sample at a time"}};
+      {1e-5, 0.0, "RMS difference within 1e-5 of the column's largest |value|: closed forms in double "
+                  "precision agree within 1e-12, an export to 6 digits is inside, a wrong law constant is not"},
+      {1e-4, 0.0, "largest difference within 1e-4 of the column's largest |value|: as the RMS, one sample "
+                  "at a time"}};
   return t;
 }
 
