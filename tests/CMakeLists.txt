@@ -92,6 +92,16 @@ add_test(NAME cli_peer_submission_all COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_peer_all -DSOURCE=${PROJECT_SOURCE_DIR}
   -DCASES= -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_peer_submission.cmake)
 set_tests_properties(cli_peer_submission_all PROPERTIES LABELS "long")
+# The kinematic tier scores a program that is not coscad: the independent
+# sympy submission passes every kinematic case, and with its acceleration
+# scaled by 1.001 fails, naming the case and the quantity.
+add_test(NAME cli_kinematic_submission COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_kinematic -DSOURCE=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_kinematic_submission.cmake)
+# The neutral format: JSON twins equal to the TOML cases and valid against
+# the published schema; the results writer's output valid against its tier's.
+add_test(NAME benchmark_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_schema_check.py
+  ${PROJECT_SOURCE_DIR}/data/benchmark)
 # The references' stated uncertainty, derived again for one case.
 add_test(NAME cli_benchmark_uncertainty COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/make-benchmark-reference
   --coscad $<TARGET_FILE:coscad> --check basic_cycloidal)

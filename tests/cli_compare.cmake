@@ -30,17 +30,22 @@ if(NOT out MATCHES "fail +basic_cycloidal\\.trace\\.contact_force_N\\.rms")
 endif()
 
 # Only some cases submitted: the others are "not submitted", not failed;
-# --require-all fails them.
+# --require-all fails them. The kit's size is counted, not written here.
+file(GLOB kit_cases "${SOURCE}/data/benchmark/cases/*.toml")
+list(LENGTH kit_cases n_cases)
+math(EXPR n_missing "${n_cases} - 1")
 set(part "${WORK}/part")
 file(MAKE_DIRECTORY "${part}")
 file(COPY "${WORK}/rk45/basic_cycloidal.csv" "${WORK}/rk45/basic_cycloidal.json" DESTINATION "${part}")
 execute_process(COMMAND "${COSCAD}" compare "${part}" --report "${WORK}/part-report" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-if(NOT rc EQUAL 0 OR NOT out MATCHES "drrd_345 +not submitted" OR NOT out MATCHES "15 of 16 cases not submitted")
+if(NOT rc EQUAL 0 OR NOT out MATCHES "drrd_345 +not submitted" OR NOT out MATCHES "${n_missing} of ${n_cases} cases not submitted"
+   OR NOT out MATCHES "tier summary:\n.*\n  full +16 +1 +1 +0 ")
   message(FATAL_ERROR "a partial submission should pass with the rest not submitted (rc ${rc}):\n${out}")
 endif()
 file(READ "${WORK}/part-report/report.md" md)
 if(NOT md MATCHES "## Summary per case" OR NOT md MATCHES "\\| basic_cycloidal \\| pass \\| 20 \\| 0 \\|"
-   OR NOT md MATCHES "## Accuracy and cost")
+   OR NOT md MATCHES "## Accuracy and cost" OR NOT md MATCHES "## Summary per tier"
+   OR NOT md MATCHES "## Tier full")
   message(FATAL_ERROR "the compare report does not open with the case summary and the cost table:\n${md}")
 endif()
 # The JSON carries the same per-case summary.
@@ -56,9 +61,13 @@ foreach(i RANGE ${last})
     string(JSON submitted_passed GET "${pj}" cases ${i} passed)
   endif()
 endforeach()
-if(NOT rc EQUAL 0 OR NOT ncases EQUAL 16 OR NOT not_submitted EQUAL 15 OR NOT submitted_passed EQUAL 20)
-  message(FATAL_ERROR "compare --json should list all 16 cases, 15 not submitted, basic_cycloidal with 20 passed "
-                      "(rc ${rc}, ${ncases} cases, ${not_submitted} not submitted, ${submitted_passed} passed)")
+string(JSON tier0 GET "${pj}" tiers 0 tier)
+string(JSON tier0_passed GET "${pj}" tiers 0 passed)
+if(NOT rc EQUAL 0 OR NOT ncases EQUAL n_cases OR NOT not_submitted EQUAL n_missing OR NOT submitted_passed EQUAL 20
+   OR NOT tier0 STREQUAL "full" OR NOT tier0_passed EQUAL 1)
+  message(FATAL_ERROR "compare --json should list all ${n_cases} cases, ${n_missing} not submitted, basic_cycloidal "
+                      "with 20 passed, the full tier first with 1 case passed (rc ${rc}, ${ncases} cases, "
+                      "${not_submitted} not submitted, ${submitted_passed} passed, tier ${tier0} ${tier0_passed})")
 endif()
 execute_process(COMMAND "${COSCAD}" compare "${part}" --require-all RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(rc EQUAL 0 OR NOT out MATCHES "fail +drrd_345\\.submitted")
