@@ -319,6 +319,20 @@ void read_cost(const nlohmann::json& sub, BenchmarkCaseSummary& summary) {
   summary.rhs_evaluations = number_at(cost, "rhs_evaluations");
 }
 
+// A submission that says its tier (write_results.py writes it) must say
+// the case's: a kinematic export submitted under a dynamic case's name, say.
+void check_tier(const std::string& name, const std::string& tier, const nlohmann::json& sub, TableResult& out,
+                BenchmarkCaseSummary& summary) {
+  const nlohmann::json& given = member(sub, "tier");
+  if (given.is_null()) return;
+  CheckResult c = make_check(name, "tier", "data/benchmark/reference/" + name + ".json, tier",
+                             benchmark_tolerances().exact);
+  c.reference = tier;
+  c.computed = given.is_string() ? given.get<std::string>() : given.dump();
+  c.passed = c.computed == c.reference;
+  add_check(summary, out, c, std::nullopt);
+}
+
 // The kinematic tier: every submitted column against the reference's, at
 // the reference's angles (the submission interpolated linearly), RMS and
 // largest difference over the reference column's largest |value| (for a
@@ -335,7 +349,9 @@ void score_kinematic_case(const std::string& name, const fs::path& bench, const 
   const fs::path json_path = results / (name + ".json");
   if (fs::exists(json_path)) {
     try {
-      read_cost(read_json(json_path), summary);
+      const nlohmann::json sub = read_json(json_path);
+      read_cost(sub, summary);
+      check_tier(name, "kinematics", sub, out, summary);
     } catch (const InputError& e) {
       CheckResult c = make_check(name, "cost", "the submission's " + name + ".json", tol.exact);
       c.reference = "present";
@@ -494,6 +510,7 @@ void score_case(const std::string& name, const fs::path& bench, const fs::path& 
     return;
   }
   read_cost(sub, summary);
+  check_tier(name, summary.tier, sub, out, summary);
   if (subset) score_reduced(name, ref_json, sub, out, summary);
   // Derived values, when submitted: what a port checks first.
   if (sub.contains("derived") && ref_json.contains("derived")) {
