@@ -282,3 +282,55 @@ TEST_CASE("benchmark compare: the reduced tiers' flights, separation speed and r
     CHECK_THROWS_AS(f.compare(), InputError);
   }
 }
+
+TEST_CASE("benchmark kit: the reduced tiers' tolerances are at least 10 times their references' uncertainty") {
+  // Where a reduced-tier reference states the uncertainty of its own
+  // quantities (data/benchmark/README.md, "Reduced tiers": uncertainty.flights
+  // parallel to flights, uncertainty.separation_speed_rpm,
+  // uncertainty.residual_vibration) and the bisection resolution of its
+  // separation speed (sampling.separation_speed_resolution_rpm), each
+  // tolerance is at least 10 times it.
+  constexpr double kMargin = 10.0;
+  const BenchmarkTolerances& tol = benchmark_tolerances();
+  auto allowed = [](const Tolerance& t, double value) { return std::max(t.atol, t.rtol * std::abs(value)); };
+  for (const fs::path& p : case_files()) {
+    const std::string name = p.stem().string();
+    const nlohmann::json ref = reference_json(name);
+    if (ref.at("tier") != "one_mass" && ref.at("tier") != "two_mass") continue;
+    const nlohmann::json u = ref.value("uncertainty", nlohmann::json::object());
+    if (ref.contains("separation_speed_rpm")) {
+      const double v = ref["separation_speed_rpm"].get<double>();
+      INFO(name << " separation_speed_rpm " << v);
+      REQUIRE(ref["sampling"].contains("separation_speed_resolution_rpm"));
+      CHECK(allowed(tol.separation_speed, v) >= kMargin * ref["sampling"]["separation_speed_resolution_rpm"].get<double>());
+      if (u.contains("separation_speed_rpm")) {
+        CHECK(allowed(tol.separation_speed, v) >= kMargin * u["separation_speed_rpm"].get<double>());
+      }
+    }
+    if (u.contains("flights")) {
+      const nlohmann::json& flights = ref.at("flights");
+      REQUIRE(u["flights"].size() == flights.size());
+      for (std::size_t i = 0; i < flights.size(); ++i) {
+        for (const auto& [q, t] : {std::pair{"lift_off.cam_angle_deg", tol.lift_off_angle},
+                                   std::pair{"duration_deg", tol.flight_duration},
+                                   std::pair{"separation_max_m", tol.separation_max},
+                                   std::pair{"recontact_velocity_m_per_s", tol.recontact_velocity}}) {
+          const nlohmann::json* r = json_at(flights[i], q);
+          const nlohmann::json* e = json_at(u["flights"][i], q);
+          if (!r || !e) continue;
+          INFO(name << " flight " << i + 1 << " " << q);
+          CHECK(allowed(t, r->get<double>()) >= kMargin * e->get<double>());
+        }
+      }
+    }
+    if (u.contains("residual_vibration")) {
+      for (const auto& [q, t] : {std::pair{"amplitude_m", tol.vibration_amplitude},
+                                 std::pair{"frequency_Hz", tol.vibration_frequency}}) {
+        if (!u["residual_vibration"].contains(q)) continue;
+        INFO(name << " residual_vibration." << q);
+        CHECK(allowed(t, ref.at("residual_vibration").at(q).get<double>()) >=
+              kMargin * u["residual_vibration"][q].get<double>());
+      }
+    }
+  }
+}
