@@ -34,3 +34,44 @@ foreach(kind good perturbed)
     message(FATAL_ERROR "compare did not fail the perturbed kinematic submission by case and quantity:\n${out}")
   endif()
 endforeach()
+
+# Bad input: each names the file (and line) and the problem; the other
+# cases are still scored. A column in millimetres under its own name and
+# under the metre name, a CSV with none of the kinematic columns, one that
+# does not cover the cycle.
+set(bad "${WORK}/bad")
+file(MAKE_DIRECTORY "${bad}")
+execute_process(COMMAND /usr/bin/python3 -c "
+import sys
+src, out = sys.argv[1], sys.argv[2]
+def rows(name):
+    return [l for l in open(src + '/' + name + '.csv') if not l.startswith('#')]
+r = rows('kinematics_cycloidal')
+open(out + '/kinematics_cycloidal.csv', 'w').write(r[0].replace('lift_m,', 'lift_mm,') + ''.join(r[1:]))
+r = rows('kinematics_rrr')
+open(out + '/kinematics_rrr.csv', 'w').write(''.join(l.split(',')[0] + chr(10) for l in r))
+open(out + '/kinematics_drrd.csv', 'w').write(''.join(rows('kinematics_drrd')[:2000]))
+r = [l.rstrip(chr(10)).split(',') for l in rows('kinematics_table')]
+i = r[0].index('lift_m')
+for row in r[1:]:
+    row[i] = repr(float(row[i]) * 1000)
+open(out + '/kinematics_table.csv', 'w').write(''.join(','.join(x) + chr(10) for x in r))
+open(out + '/kinematics_parabolic.csv', 'w').write(''.join(rows('kinematics_parabolic')))
+" "${WORK}/good" "${bad}" RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "making the bad kinematic submission failed")
+endif()
+execute_process(COMMAND "${COSCAD}" compare "${bad}" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "compare passed the bad kinematic submission:\n${out}")
+endif()
+foreach(expect
+    "pass +kinematics_parabolic\\.trace\\.lift_m\\.rms"
+    "kinematics_cycloidal\\.csv:1: header: expected the column lift_m in metres, got the column lift_mm in millimetres"
+    "kinematics_rrr\\.csv:1: header: expected at least one of the columns lift_m, velocity_m_per_s"
+    "kinematics_drrd\\.csv: cam_angle_deg: expected angles covering the cycle, 0 to 359\\.9 deg, got 0 to"
+    "fail +kinematics_table\\.trace\\.lift_m\\.units .*millimetres where metres are expected")
+  if(NOT out MATCHES "${expect}")
+    message(FATAL_ERROR "compare of bad kinematic input: no line matching '${expect}':\n${out}")
+  endif()
+endforeach()
