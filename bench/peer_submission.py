@@ -31,6 +31,8 @@ KIT = os.path.join(os.path.dirname(HERE), "data", "benchmark")
 
 def parameters(case):
     """The model's parameter dict for a kit case, or (None, reason)."""
+    if case.get("model", {}).get("kind", "seven_dof") != "seven_dof":
+        return None, "only the seven-degree-of-freedom model (the full tier)"
     prog = case["program"]
     spring, fol, cam, cs = case["spring"], case["follower"], case["cam"], case["camshaft"]
     if case["analysis"] != "dynamic":
