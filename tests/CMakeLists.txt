@@ -101,7 +101,7 @@ add_test(NAME cli_kinematic_submission COMMAND ${CMAKE_COMMAND}
 # The neutral format: JSON twins equal to the TOML cases and valid against
 # the published schema; the results writer's output valid against its tier's.
 add_test(NAME benchmark_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_schema_check.py
-  ${PROJECT_SOURCE_DIR}/data/benchmark)
+  --coscad $<TARGET_FILE:coscad> ${PROJECT_SOURCE_DIR}/data/benchmark)
 # The references' stated uncertainty, derived again for one case.
 add_test(NAME cli_benchmark_uncertainty COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/make-benchmark-reference
   --coscad $<TARGET_FILE:coscad> --check basic_cycloidal)

@@ -6,7 +6,10 @@ schema/case.schema.json, a twin broken on purpose is not; the results
 schemas are valid schemas and what data/benchmark/write_results.py writes
 is valid against its tier's schema, while the writer refuses a name the kit
 does not know or a non-finite number.
-Usage: benchmark_schema_check.py [KIT_DIR] (default: the source tree's)."""
+With --coscad PATH, also that the case schema is the one coscad's key
+registry gives now (scripts/make-benchmark-cases), so a key added to coscad
+without regenerating the schema fails here.
+Usage: benchmark_schema_check.py [--coscad PATH] [KIT_DIR] (default: the source tree's)."""
 import copy
 import json
 import math
@@ -18,7 +21,12 @@ import tomllib
 from jsonschema import Draft202012Validator
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-KIT = sys.argv[1] if len(sys.argv) > 1 else os.path.join(ROOT, "data", "benchmark")
+args = sys.argv[1:]
+COSCAD = None
+if args[:1] == ["--coscad"]:
+    COSCAD, args = args[1], args[2:]
+KIT = args[0] if args else os.path.join(ROOT, "data", "benchmark")
+REGENERATE = "regenerate the twins and schemas with scripts/make-benchmark-cases --json-only"
 sys.path.insert(0, KIT)
 import write_results  # noqa: E402
 
@@ -101,7 +109,16 @@ with tempfile.TemporaryDirectory() as tmp:
         except write_results.ResultsError:
             pass
 
+if COSCAD:
+    import runpy
+    maker = runpy.run_path(os.path.join(ROOT, "scripts", "make-benchmark-cases"), run_name="schema_check")
+    with open(os.path.join(KIT, "schema", "case.schema.json")) as f:
+        check(f.read() == maker["case_schema_text"](COSCAD),
+              "schema/case.schema.json is not what coscad's key registry gives now")
+
 for f in failures:
     print("FAIL:", f)
+if failures:
+    print("(if the cases or coscad's keys changed: %s)" % REGENERATE)
 print("%d cases checked against the schema, %d failures" % (len(cases), len(failures)))
 sys.exit(1 if failures else 0)
