@@ -98,6 +98,10 @@ set_tests_properties(cli_peer_submission_all PROPERTIES LABELS "long")
 add_test(NAME cli_kinematic_submission COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_kinematic -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_kinematic_submission.cmake)
+# compare's table per tier on a made-up kit with a hand-made one-mass reference.
+add_test(NAME cli_compare_tiers COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_compare_tiers -DSOURCE=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare_tiers.cmake)
 # The neutral format: JSON twins equal to the TOML cases and valid against
 # the published schema; the results writer's output valid against its tier's.
 add_test(NAME benchmark_schema COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/benchmark_schema_check.py
