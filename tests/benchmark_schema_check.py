@@ -110,6 +110,31 @@ with tempfile.TemporaryDirectory() as tmp:
             pass
 
 if COSCAD:
+    # Each twin is the case `coscad simulate --json` echoes from its TOML
+    # file (run as kinematic, which is instant; the echo of every other key
+    # is the same), file names as the case file gives them.
+    import subprocess
+    for name in cases:
+        toml_path = os.path.join(KIT, "cases", name + ".toml")
+        with open(os.path.join(KIT, "cases", name + ".json")) as f:
+            twin = json.load(f)
+        run = subprocess.run([COSCAD, "simulate", toml_path, "--set", "analysis=kinematic", "--no-timing",
+                              "--json", "-"], capture_output=True, text=True)
+        if run.returncode != 0:
+            check(False, "coscad simulate %s: %s" % (name, run.stderr.strip()))
+            continue
+        echo = json.loads(run.stdout)["case"]
+        echo["analysis"] = twin["analysis"]
+        # The echo writes where the segments come from; a case file written
+        # before it did (the 16 full-tier cases) leaves out "given", the
+        # meaning of its absence.
+        if echo["program"].get("segments_source") == "given" and "segments_source" not in twin["program"]:
+            del echo["program"]["segments_source"]
+        for table, key in (("lift_error", "file"), ("program", "table_file")):
+            if key in echo.get(table, {}):
+                echo[table][key] = os.path.relpath(echo[table][key], os.path.join(KIT, "cases"))
+        check(json.dumps(echo, sort_keys=True) == json.dumps(twin, sort_keys=True),
+              "%s.json is not the case coscad simulate --json echoes from %s.toml" % (name, name))
     import runpy
     maker = runpy.run_path(os.path.join(ROOT, "scripts", "make-benchmark-cases"), run_name="schema_check")
     with open(os.path.join(KIT, "schema", "case.schema.json")) as f:
