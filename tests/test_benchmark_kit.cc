@@ -269,6 +269,19 @@ TEST_CASE("benchmark compare: the reduced tiers' flights, separation speed and r
             c.cases[0].not_submitted.end());
     }
   }
+  SECTION("a flight's numbers may be a subset; a quantity that is not a number fails") {
+    f.submit(R"({"flights": [{"lift_off": {"cam_angle_deg": 95.9}}], "separation_speed_rpm": "1480"})");
+    const BenchmarkComparison c = f.compare();
+    const CheckResult* angle = check_named(c, "one_mass_fixture.flights.1.lift_off.cam_angle_deg");
+    REQUIRE(angle);
+    CHECK(angle->passed);
+    const CheckResult* speed = check_named(c, "one_mass_fixture.separation_speed_rpm");
+    REQUIRE(speed);
+    CHECK_FALSE(speed->passed);
+    const auto& missing = c.cases[0].not_submitted;
+    CHECK(std::find(missing.begin(), missing.end(), "flights.1.duration_deg") != missing.end());
+    CHECK(c.cases[0].failed == 1);
+  }
   SECTION("a flight where the reference stays in contact fails") {
     std::ofstream(f.kit / "reference" / "one_mass_fixture.json") << R"({"tier": "one_mass", "flights": []})";
     f.submit(R"({"flights": [{"lift_off": {"cam_angle_deg": 95.89}, "duration_deg": 0.1}]})");

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <sstream>
@@ -28,9 +29,9 @@ const std::vector<std::string> kTraceColumns = {"follower_accel_m_per_s2", "cont
 
 // The kinematic tier's columns (tier-spec: any subset may be submitted).
 const std::vector<std::string> kKinematicColumns = {
-    "lift_m",          "velocity_m_per_s",         "acceleration_m_per_s2",         "jerk_m_per_s3",
-    "pressure_angle_deg", "pitch_radius_of_curvature_m", "surface_radius_of_curvature_m", "pitch_x_m",
-    "pitch_y_m",       "surface_x_m",              "surface_y_m"};
+    "lift_m",      "velocity_m_per_s", "acceleration_m_per_s2", "jerk_m_per_s3", "pressure_angle_deg",
+    "pitch_radius_of_curvature_m",     "surface_radius_of_curvature_m",
+    "pitch_x_m",   "pitch_y_m",        "surface_x_m",           "surface_y_m"};
 
 // A column of lengths in millimetres where the kit wants metres:
 // "follower_accel_mm_per_s2" for "follower_accel_m_per_s2", "lift_mm" for
@@ -239,11 +240,31 @@ void number_check(BenchmarkCaseSummary& summary, TableResult& out, CheckResult c
     if (ref_value != 0.0) c.relative_deviation = (*x - ref_value) / std::abs(ref_value);
     c.passed = within(*x, ref_value, c.tolerance);
     const double allowed = std::max(c.tolerance.atol, c.tolerance.rtol * std::abs(ref_value));
-    share = allowed > 0.0 ? std::abs(*x - ref_value) / allowed : (*x == ref_value ? 0.0 : INFINITY);
+    share = allowed > 0.0 ? std::abs(*x - ref_value) / allowed : (*x == ref_value ? 0.0 : std::numeric_limits<double>::infinity());
   } else {
     c.computed = "missing";
   }
   add_check(summary, out, c, share);
+}
+
+// A reduced tier's quantity `q` of `sub` (dotted): scored when given as a
+// number, failed when given as anything else, listed as not submitted
+// (under `label`) when absent.
+void subset_check(BenchmarkCaseSummary& summary, TableResult& out, const CheckResult& c, double ref_value,
+                  const nlohmann::json& sub, const std::string& q, const std::string& label) {
+  const nlohmann::json* v = json_at(sub, q);
+  if (!v) {
+    summary.not_submitted.push_back(label);
+    return;
+  }
+  if (!v->is_number()) {
+    CheckResult bad = c;
+    bad.reference = fmt(ref_value);
+    bad.computed = "not a number: " + v->dump();
+    add_check(summary, out, bad, std::nullopt);
+    return;
+  }
+  number_check(summary, out, c, ref_value, v->get<double>());
 }
 
 // The reduced tiers' own quantities (tier-spec): the flights of the
@@ -275,7 +296,7 @@ void score_reduced(const std::string& name, const nlohmann::json& ref_json, cons
                                    std::pair{"recontact_velocity_m_per_s", tol.recontact_velocity}}) {
           const std::optional<double> r = number_at(ref_flights[i], q);
           if (!r) continue;
-          number_check(summary, out, make_check(name, f + q, prov + "flights", t), *r, number_at(got[i], q));
+          subset_check(summary, out, make_check(name, f + q, prov + "flights", t), *r, got[i], q, f + q);
         }
       }
       for (std::size_t i = n; i < ref_flights.size(); ++i) {
@@ -284,13 +305,9 @@ void score_reduced(const std::string& name, const nlohmann::json& ref_json, cons
     }
   }
   if (const std::optional<double> r = number_at(ref_json, "separation_speed_rpm")) {
-    if (const std::optional<double> x = number_at(sub, "separation_speed_rpm")) {
-      number_check(summary, out, make_check(name, "separation_speed_rpm", prov + "separation_speed_rpm",
-                                            tol.separation_speed),
-                   *r, x);
-    } else {
-      summary.not_submitted.push_back("separation_speed_rpm");
-    }
+    subset_check(summary, out,
+                 make_check(name, "separation_speed_rpm", prov + "separation_speed_rpm", tol.separation_speed), *r,
+                 sub, "separation_speed_rpm", "separation_speed_rpm");
   }
   const nlohmann::json& vib = member(ref_json, "residual_vibration");
   if (vib.is_object()) {
@@ -298,14 +315,8 @@ void score_reduced(const std::string& name, const nlohmann::json& ref_json, cons
                                std::pair{"frequency_Hz", tol.vibration_frequency}}) {
       const std::optional<double> r = number_at(vib, q);
       if (!r) continue;
-      const std::optional<double> x = number_at(member(sub, "residual_vibration"), q);
-      if (!x) {
-        summary.not_submitted.push_back(std::string("residual_vibration.") + q);
-        continue;
-      }
-      number_check(summary, out, make_check(name, std::string("residual_vibration.") + q,
-                                            prov + "residual_vibration", t),
-                   *r, x);
+      const std::string label = std::string("residual_vibration.") + q;
+      subset_check(summary, out, make_check(name, label, prov + "residual_vibration", t), *r, sub, label, label);
     }
   }
 }
