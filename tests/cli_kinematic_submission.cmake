@@ -75,3 +75,21 @@ foreach(expect
     message(FATAL_ERROR "compare of bad kinematic input: no line matching '${expect}':\n${out}")
   endif()
 endforeach()
+
+# An export every degree (0, 1, ..., 359: every tenth row of the good
+# submission) is compared at its own angles and passes as it does on the
+# kit's grid.
+set(coarse "${WORK}/coarse")
+file(MAKE_DIRECTORY "${coarse}")
+execute_process(COMMAND /usr/bin/python3 -c "
+import sys
+src, out = sys.argv[1], sys.argv[2]
+for name in ('kinematics_cycloidal', 'kinematics_table'):
+    r = [l for l in open(src + '/' + name + '.csv') if not l.startswith('#')]
+    open(out + '/' + name + '.csv', 'w').write(r[0] + ''.join(r[1::10]))
+" "${WORK}/good" "${coarse}" RESULT_VARIABLE rc)
+execute_process(COMMAND "${COSCAD}" compare "${coarse}" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "kinematics_cycloidal +22 passed, 0 failed"
+   OR NOT out MATCHES "ref 0 \\(scale 0\\.0254, 360 samples\\)")
+  message(FATAL_ERROR "compare of a 1 degree kinematic export:\n${out}")
+endif()

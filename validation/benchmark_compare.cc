@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -370,11 +371,21 @@ void score_kinematic_case(const std::string& name, const fs::path& bench, const 
       add_check(summary, out, c, std::nullopt);
     }
   }
-  summary.sampling = "kit grid";
   Trace got;
   try {
     if (!fs::exists(csv)) throw_input_error(csv.string(), "the kinematic columns of the case", "no such file");
     got = read_trace(csv, {}, kKinematicColumns);
+    // A cam is periodic: an export from 0 deg that stops one of its own
+    // steps short of 360 (0, 1, ..., 359) closes on its first row.
+    double largest_step = 0.0;
+    for (std::size_t i = 1; i < got.angle.size(); ++i) {
+      largest_step = std::max(largest_step, got.angle[i] - got.angle[i - 1]);
+    }
+    if (std::abs(got.angle.front()) < 1e-9 && got.angle.back() < 360.0 &&
+        got.angle.back() >= 360.0 - largest_step - 1e-9) {
+      got.angle.push_back(360.0);
+      for (auto& [column, values] : got.columns) values.push_back(values.front());
+    }
     check_coverage(csv, got, ref);
   } catch (const InputError& e) {
     CheckResult c = make_check(name, "trace", "data/benchmark/reference/" + name, tol.exact);
@@ -395,6 +406,21 @@ void score_kinematic_case(const std::string& name, const fs::path& bench, const 
     for (double v : ref.columns.at(column)) scale = std::max(scale, std::abs(v));
     return scale;
   };
+  // A submission whose every angle is a reference angle (an export every
+  // 1, 0.5, 0.2 or 0.1 deg) is compared at its own angles, with no
+  // interpolation; any other grid is interpolated at the reference's.
+  const double ref_step = ref.angle[1] - ref.angle[0];
+  std::vector<std::size_t> got_index(got.angle.size(), SIZE_MAX);
+  bool on_grid = true;
+  for (std::size_t k = 0; k < got.angle.size(); ++k) {
+    const double n = std::round((got.angle[k] - ref.angle.front()) / ref_step);
+    if (std::abs(got.angle[k] - (ref.angle.front() + n * ref_step)) > 1e-6) {
+      on_grid = false;
+      break;
+    }
+    if (n >= 0.0 && n < static_cast<double>(ref.angle.size())) got_index[k] = static_cast<std::size_t>(n);
+  }
+  summary.sampling = on_grid ? "submitted angles" : "interpolated at the kit grid";
   for (const std::string& column : kKinematicColumns) {
     if (!got.columns.count(column)) {
       summary.not_submitted.push_back(column);
@@ -408,20 +434,45 @@ void score_kinematic_case(const std::string& name, const fs::path& bench, const 
       scale_note = "zero throughout; scale " + fmt(scale) + " = acceleration scale x w";
     }
     const bool skip_breaks = std::find(one_sided.begin(), one_sided.end(), column) != one_sided.end();
+    const std::vector<double>& g = got.columns.at(column);
+    auto is_break = [&](double lo, double hi) {
+      return std::any_of(breaks.begin(), breaks.end(), [&](double b) { return b > lo - 1e-6 && b < hi + 1e-6; });
+    };
     double sq = 0.0, worst = 0.0, gmax = 0.0;
     std::size_t used = 0, skipped = 0;
-    for (std::size_t i = 0; i < ref.angle.size(); ++i) {
-      if (skip_breaks && std::any_of(breaks.begin(), breaks.end(),
-                                     [&](double b) { return std::abs(ref.angle[i] - b) < 1e-6; })) {
-        ++skipped;
-        continue;
-      }
-      const double g = interpolate(got.angle, got.columns.at(column), ref.angle[i]);
-      gmax = std::max(gmax, std::abs(g));
-      const double d = g - r[i];
-      sq += d * d;
-      worst = std::max(worst, std::abs(d));
+    auto add = [&](double value, double reference) {
+      gmax = std::max(gmax, std::abs(value));
+      sq += (value - reference) * (value - reference);
+      worst = std::max(worst, std::abs(value - reference));
       ++used;
+    };
+    if (on_grid) {
+      // Each submitted angle is a reference angle: compared there, as given.
+      for (std::size_t k = 0; k < got.angle.size(); ++k) {
+        if (got_index[k] == SIZE_MAX) continue;
+        if (skip_breaks && is_break(got.angle[k], got.angle[k])) {
+          ++skipped;
+          continue;
+        }
+        add(g[k], r[got_index[k]]);
+      }
+    } else {
+      // At each reference angle, the submission interpolated linearly;
+      // where the interval used holds a break (at an end or inside), a
+      // stepping column's interpolation mixes the two sides: not scored.
+      for (std::size_t i = 0; i < ref.angle.size(); ++i) {
+        const double a = ref.angle[i];
+        const std::size_t j = std::min<std::size_t>(
+            static_cast<std::size_t>(std::max<std::ptrdiff_t>(
+                std::upper_bound(got.angle.begin(), got.angle.end(), a) - got.angle.begin() - 1, 0)),
+            got.angle.size() - 2);
+        const bool exact = std::abs(got.angle[j] - a) < 1e-9;
+        if (skip_breaks && is_break(exact ? a : got.angle[j], exact ? a : got.angle[j + 1])) {
+          ++skipped;
+          continue;
+        }
+        add(interpolate(got.angle, g, a), r[i]);
+      }
     }
     if (scale > 0.0 && gmax / scale > 300.0 && gmax / scale < 3000.0) {
       CheckResult c = make_check(name, "trace." + column + ".units", "data/benchmark/reference/" + name + ".csv",
@@ -437,8 +488,8 @@ void score_kinematic_case(const std::string& name, const fs::path& bench, const 
       CheckResult c = make_check(name, "trace." + column + "." + norm, "data/benchmark/reference/" + name + ".csv",
                                  t);
       c.quantity = std::string(norm) + " |difference| of " + column;
-      c.reference = "0 (" + scale_note + (skipped ? ", " + std::to_string(skipped) + " break samples not scored" : "") +
-                    ")";
+      c.reference = "0 (" + scale_note + ", " + std::to_string(used) + " samples" +
+                    (skipped ? ", " + std::to_string(skipped) + " at breaks not scored" : "") + ")";
       c.computed = fmt(value);
       c.relative_deviation = scale > 0.0 ? value / scale : 0.0;
       c.passed = value <= t.rtol * scale;
