@@ -29,8 +29,9 @@ coscad. `case_parameters` reads a one-mass kit case (tomllib dict or its
 JSON twin) into m, K, C, F0 as docs/model.md 4.3 and 4.6 define them for the
 massless spring (spring.surge = false, IRS = 0).
 
-Usage: bench/rigid_one_mass.py CASE.toml|CASE.json [--set speed_rpm=V]
-prints the closed forms as JSON.
+Usage: bench/rigid_one_mass.py CASE.toml|CASE.json [--set speed_rpm=V] [--reference]
+prints the closed forms as JSON; --reference in the form of a one_mass tier
+reference (tier, source, flights, separation_speed_rpm).
 """
 import json
 import math
@@ -400,6 +401,8 @@ def main(argv):
         return 2
     case = load_case(argv[0])
     rest = argv[1:]
+    reference = "--reference" in rest
+    rest = [r for r in rest if r != "--reference"]
     while rest:
         if rest[0] != "--set" or len(rest) < 2 or not rest[1].startswith("speed_rpm="):
             print("rigid_one_mass.py: expected --set speed_rpm=V, got %s" % " ".join(rest), file=sys.stderr)
@@ -411,7 +414,17 @@ def main(argv):
     except CaseError as e:
         print("%s: %s" % (os.path.basename(argv[0]), e), file=sys.stderr)
         return 2
-    json.dump(closed_forms(p), sys.stdout, indent=1)
+    out = closed_forms(p)
+    if reference:
+        out = dict(tier="one_mass",
+                   source="bench/rigid_one_mass.py %s --reference: closed forms of the rigid one-mass "
+                          "follower (rigid contact)" % os.path.basename(argv[0]),
+                   derived=dict(preload_N=p["F_p"], mass_kg=p["m"], spring_damping_N_s_per_m=p["C"]),
+                   separation_speed_rpm=out["separation_speed_rpm"],
+                   separation_cam_angle_deg=out["separation_cam_angle_deg"],
+                   flights=[{k: f[k] for k in ("lift_off", "duration_deg", "separation_max_m",
+                                               "recontact_velocity_m_per_s")} for f in out["flights"]])
+    json.dump(out, sys.stdout, indent=1)
     print()
     return 0
 

@@ -130,9 +130,13 @@ def flights_of(r, p, w, first_step):
         if j > n:
             out.append(dict(lift_off=dict(cam_angle_deg=math.fmod(w * t_lo, TWO_PI) / DEG), landed=False))
             break
-        # re-contact: the cubic Hermite through (z, z') at the last two free
-        # steps, continued to z = 0.
-        i0, i1 = j - 2, j - 1
+        # re-contact: the cubic Hermite through (z, z') of two free steps,
+        # the last open one and the next (when it is free, z <= 0 there: an
+        # interpolation) or the one before (an extrapolation).
+        i1 = j - 1
+        while i1 > k and z[i1] <= 0.0:
+            i1 -= 1
+        i0, i1 = (i1, i1 + 1) if i1 + 1 < j else (i1 - 1, i1)
         t0, t1 = t[i0], t[i1]
         z0, z1, v0, v1 = z[i0], z[i1], v[i0], v[i1] * 1.0
 
@@ -145,9 +149,7 @@ def flights_of(r, p, w, first_step):
             x = (s - t0) / h
             return ((6 * x**2 - 6 * x) * z0 + (3 * x**2 - 4 * x + 1) * h * v0
                     + (-6 * x**2 + 6 * x) * z1 + (3 * x**2 - 2 * x) * h * v1) / h
-        lo, hi = t1, t1 + h
-        if herm(hi) > 0.0:
-            hi = t1 + 2 * h
+        lo, hi = (t0, t1) if z1 <= 0.0 else (t1, t1 + h)
         if herm(lo) <= 0.0:
             t_rc = lo
         else:
