@@ -92,6 +92,22 @@ add_test(NAME cli_peer_submission_all COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_peer_all -DSOURCE=${PROJECT_SOURCE_DIR}
   -DCASES= -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_peer_submission.cmake)
 set_tests_properties(cli_peer_submission_all PROPERTIES LABELS "long")
+# Siconos (python3-siconos) scored on the one-mass tier: its rigid one-mass
+# model against the rigid closed forms and coscad's full model toward the
+# one-mass limit (tests/cli_siconos_submission.cmake). SICONOS_KIT: fixture
+# (tests/data/siconos_fixture) until the kit has one_mass cases, then benchmark.
+set(SICONOS_KIT fixture)
+add_test(NAME cli_siconos_submission COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_siconos -DSOURCE=${PROJECT_SOURCE_DIR}
+  -DKIT=${SICONOS_KIT} -DFULL_LIMIT=ON "-DARGS=--step-deg 0.005 --sep-step-deg 0.02 --resolution 0.1"
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_siconos_submission.cmake)
+# The same at the submission's default resolution, with coscad's jump-speed
+# toward the limit (a few minutes).
+add_test(NAME cli_siconos_submission_long COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_siconos_long -DSOURCE=${PROJECT_SOURCE_DIR}
+  -DKIT=${SICONOS_KIT} -DFULL_LIMIT=ON -DJUMP_SPEED=ON -DARGS=
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_siconos_submission.cmake)
+set_tests_properties(cli_siconos_submission_long PROPERTIES LABELS "long")
 # The references' stated uncertainty, derived again for one case.
 add_test(NAME cli_benchmark_uncertainty COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/make-benchmark-reference
   --coscad $<TARGET_FILE:coscad> --check basic_cycloidal)

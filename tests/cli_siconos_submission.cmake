@@ -1,0 +1,59 @@
+# Siconos scored on the one-mass tier: bench/siconos_submission.py solves the
+# one-mass cases with Siconos (rigid cam, rigid unilateral contact, Newton
+# impact, Moreau-Jean time-stepping) and its submission must pass; the same
+# submission with the flights' durations scaled by 1.05 must fail, naming the
+# case and the quantity.
+#   KIT=fixture    the cases of tests/data/siconos_fixture (references: the
+#                  rigid closed forms, bench/rigid_one_mass.py), scored by its
+#                  score.py; with FULL_LIMIT=ON also against coscad's full
+#                  model toward the one-mass limit (full_limit.py, with
+#                  JUMP_SPEED=ON its jump-speed too).
+#   KIT=benchmark  the kit's one_mass_*.toml cases, scored by `coscad compare`.
+# ARGS: extra options of the submission (step, resolution).
+file(REMOVE_RECURSE "${WORK}")
+if(KIT STREQUAL "benchmark")
+  set(cases_dir "${SOURCE}/data/benchmark/cases")
+else()
+  set(cases_dir "${SOURCE}/tests/data/siconos_fixture/cases")
+endif()
+separate_arguments(extra_args UNIX_COMMAND "${ARGS}")
+foreach(kind good perturbed)
+  set(extra ${extra_args})
+  if(kind STREQUAL "perturbed")
+    list(APPEND extra --perturb 1.05 --no-separation-speed)
+  endif()
+  execute_process(COMMAND /usr/bin/python3 "${SOURCE}/bench/siconos_submission.py" "${WORK}/${kind}"
+      --cases-dir "${cases_dir}" ${extra}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "the Siconos submission failed to run:\n${log}\n${err}")
+  endif()
+  message(STATUS "${kind} submission:\n${log}")
+  if(KIT STREQUAL "benchmark")
+    execute_process(COMMAND "${COSCAD}" compare "${WORK}/${kind}" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+  else()
+    execute_process(COMMAND /usr/bin/python3 "${SOURCE}/tests/data/siconos_fixture/score.py" "${WORK}/${kind}"
+      RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  endif()
+  if(kind STREQUAL "good")
+    if(NOT rc EQUAL 0 OR NOT out MATCHES "\n[1-9][0-9]* passed, 0 failed\n")
+      message(FATAL_ERROR "the Siconos submission did not pass:\n${log}\n${out}\n${err}")
+    endif()
+    message(STATUS "scored:\n${out}")
+  elseif(rc EQUAL 0 OR NOT out MATCHES "fail +one_mass_[a-z0-9_]+\\.flights\\.0\\.duration_deg")
+    message(FATAL_ERROR "the perturbed Siconos submission did not fail by case and quantity:\n${out}")
+  endif()
+endforeach()
+if(FULL_LIMIT AND NOT KIT STREQUAL "benchmark")
+  set(jump)
+  if(JUMP_SPEED)
+    set(jump --jump-speed)
+  endif()
+  execute_process(COMMAND /usr/bin/python3 "${SOURCE}/tests/data/siconos_fixture/full_limit.py" "${COSCAD}"
+      "${WORK}/good" ${jump}
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0 OR NOT out MATCHES "\n[1-9][0-9]* passed, 0 failed\n")
+    message(FATAL_ERROR "Siconos against coscad's full model toward the one-mass limit:\n${out}\n${err}")
+  endif()
+  message(STATUS "against coscad's full model toward the one-mass limit:\n${out}")
+endif()
