@@ -33,10 +33,12 @@ through the last two free steps' (z, z') reaches zero; the largest gap at
 the vertex of a parabola through the largest step and its neighbours.
 
 Cases outside the model (another model.kind, guide friction, lift error, a
-lift table, a work-load table) are listed as not covered and not written.
+lift table, a work-load table; with --rigid-eta-max, a contact more
+compliant than that) are listed as not covered and not written.
 
 Usage: bench/siconos_submission.py OUT_DIR [--cases-dir DIR] [--case NAME]...
-       [--step-deg D] [--resolution RPM] [--restitution E] [--no-separation-speed]
+       [--step-deg D] [--sep-step-deg D] [--resolution RPM] [--restitution E]
+       [--no-separation-speed] [--rigid-eta-max ETA]
        [--perturb FACTOR]   (scales the flights' durations: a submission that
                              must fail, for the tests)
 """
@@ -101,6 +103,13 @@ def run(p, w, turns, step_deg, restitution, stop_at_lift_off=False):
         z[k] = ds.q()[0]
         v[k] = ds.velocity()[0]
         lam[k] = inter.lambda_(1)[0] / h
+        if lam[k] > 0.0:
+            # Moreau-Jean holds the contact at the velocity level: the
+            # penetration of a landing (about h times the closing velocity)
+            # would stay on as an offset of the following flights; a closed
+            # contact is put back on z = 0 (a position projection).
+            ds.q()[0] = 0.0
+            z[k] = 0.0
         sim.nextStep()
         if stop_at_lift_off and lam[k] <= 0.0:
             return dict(t=t[:k + 1], z=z[:k + 1], v=v[:k + 1], lam=lam[:k + 1], h=h, steps=k, lifted=True)
@@ -212,6 +221,11 @@ def separation_speed(p, step_deg, resolution_rpm, restitution):
 def solve_case(case, a):
     """The submission document of one case (raises rigid.CaseError)."""
     p = rigid.case_parameters(case)
+    eta = case["cam"]["contact_eta_m2_per_N"]
+    if a.rigid_eta_max is not None and eta > a.rigid_eta_max:
+        raise rigid.CaseError("a compliant contact (cam.contact_eta_m2_per_N %g > %g m^2/N): the Hertz contact "
+                              "rings after each jerk step and moves the lift-off (2 deg at 4.4e-12) beyond what a "
+                              "rigid contact can be scored to" % (eta, a.rigid_eta_max))
     cpu = time.process_time()
     turns = p["cycles"]
     r = run(p, p["w"], turns, a.step_deg, a.restitution)
@@ -247,6 +261,8 @@ def main(argv):
     ap.add_argument("--resolution", type=float, default=0.05, help="rpm")
     ap.add_argument("--restitution", type=float, default=0.0)
     ap.add_argument("--no-separation-speed", dest="separation_speed", action="store_false")
+    ap.add_argument("--rigid-eta-max", type=float, default=None,
+                    help="cover only cases with cam.contact_eta_m2_per_N at most this (near-rigid contact)")
     ap.add_argument("--perturb", type=float, default=1.0)
     a = ap.parse_args(argv)
     for name, val, lo, hi in (("--step-deg", a.step_deg, 1e-5, 1.0), ("--sep-step-deg", a.sep_step_deg, 1e-5, 1.0),

@@ -8,15 +8,20 @@
 #                  score.py; with FULL_LIMIT=ON also against coscad's full
 #                  model toward the one-mass limit (full_limit.py, with
 #                  JUMP_SPEED=ON its jump-speed too).
-#   KIT=benchmark  the kit's one_mass_*.toml cases, scored by `coscad compare`.
+#   KIT=benchmark  the kit's one_mass_*.toml cases with a near-rigid contact,
+#                  scored by `coscad compare`.
 # ARGS: extra options of the submission (step, resolution).
 file(REMOVE_RECURSE "${WORK}")
 if(KIT STREQUAL "benchmark")
   set(cases_dir "${SOURCE}/data/benchmark/cases")
+  # coscad's references have the Hertz contact: only the near-rigid ones
+  # (tests/data/siconos_fixture/full_limit.py, RIGID_ETA) are Siconos's.
+  set(kit_args --rigid-eta-max 4.4e-15)
 else()
   set(cases_dir "${SOURCE}/tests/data/siconos_fixture/cases")
 endif()
 separate_arguments(extra_args UNIX_COMMAND "${ARGS}")
+list(APPEND extra_args ${kit_args})
 foreach(kind good perturbed)
   set(extra ${extra_args})
   if(kind STREQUAL "perturbed")

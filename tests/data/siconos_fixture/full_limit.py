@@ -37,11 +37,16 @@ LIMIT = ["spring.surge=false", "camshaft.mass_kg=10000", "camshaft.inertia_kg_m2
          "camshaft.transverse_stiffness_N_per_m=1e13", "follower.stiffness_N_per_m=1e13"]
 RIGID_ETA = 4.4e-15   # m^2/N: K_h about 1e11 N/m on the base circle, 300 times the one-mass rate
 CHATTER_M = 1e-8
-# Rigid Siconos against Hertz coscad at eta 4.4e-15 (measured: lift-off
-# 0.011 deg, flight quantities 0.04 %, separation speed 0.18 %; the margin
-# covers the compliance left at that eta, not numerical error).
-TOL = {"lift_off.cam_angle_deg": ("abs", 0.05), "duration_deg": ("rel", 2e-3),
-       "separation_max_m": ("rel", 2e-3), "recontact_velocity_m_per_s": ("rel", 2e-3),
+# Rigid Siconos against Hertz coscad at eta <= 4.4e-15 m^2/N. Measured
+# against the rigid closed form (cycloidal at 2300 rpm, modified sine at
+# 2600 rpm): at eta 4.4e-15 lift-off 0.071 and 0.011 deg earlier, duration
+# +0.43 % and +0.037 %, largest gap +0.012 % and +0.016 %, re-contact
+# velocity +0.008 % and +0.010 %, separation speed -0.18 % (modified sine);
+# at 4.4e-16 every flight quantity within 3.5e-5. The tolerances are about
+# twice the 4.4e-15 differences: they cover the compliance left at that eta,
+# not numerical error (Siconos is within 2e-6 of the closed forms).
+TOL = {"lift_off.cam_angle_deg": ("abs", 0.15), "duration_deg": ("rel", 1e-2),
+       "separation_max_m": ("rel", 1e-3), "recontact_velocity_m_per_s": ("rel", 1e-3),
        "separation_speed_rpm": ("rel", 5e-3)}
 
 
