@@ -117,13 +117,15 @@ def run(p, w, turns, step_deg, restitution, stop_at_lift_off=False):
                 lifted=bool(np.any(lam[1:] <= 0.0)))
 
 
-def flights_of(r, p, w, first_step):
-    """The flights from the steps, those lifting off at step >= first_step."""
+def flights_of(r, p, w, first_step, end_step=None):
+    """The flights from the steps, those lifting off at steps in
+    [first_step, end_step)."""
     t, z, v, lam, h = r["t"], r["z"], r["v"], r["lam"], r["h"]
     n = len(t) - 1
+    end_step = n + 1 if end_step is None else end_step
     out = []
     k = max(2, first_step)
-    while k <= n:
+    while k <= n and k < end_step:
         if not (lam[k] <= 0.0 < lam[k - 1]):
             k += 1
             continue
@@ -228,9 +230,12 @@ def solve_case(case, a):
                               "rigid contact can be scored to" % (eta, a.rigid_eta_max))
     cpu = time.process_time()
     turns = p["cycles"]
-    r = run(p, p["w"], turns, a.step_deg, a.restitution)
-    first = int(round((turns - 1) * 360.0 / a.step_deg))
-    flights = flights_of(r, p, p["w"], first + 1)
+    # half a turn more: a flight that lifts off late in the reported cycle
+    # lands in the next one (docs/model.md 11.4, "next_cycle").
+    r = run(p, p["w"], turns + 0.5, a.step_deg, a.restitution)
+    per_turn = int(round(360.0 / a.step_deg))
+    first = (turns - 1) * per_turn
+    flights = flights_of(r, p, p["w"], first + 1, first + per_turn + 1)
     steps = r["steps"]
     doc = {"tool": "Siconos %s (siconos.kernel, Moreau-Jean theta 1/2, LCP, Newton impact e = %g), "
                    "bench/siconos_submission.py, step %g deg" % (sk.version() if hasattr(sk, "version") else "4.4",

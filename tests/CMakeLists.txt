@@ -99,7 +99,7 @@ set_tests_properties(cli_peer_submission_all PROPERTIES LABELS "long")
 set(SICONOS_KIT fixture)
 add_test(NAME cli_siconos_submission COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_siconos -DSOURCE=${PROJECT_SOURCE_DIR}
-  -DKIT=${SICONOS_KIT} -DFULL_LIMIT=ON "-DARGS=--step-deg 0.005 --sep-step-deg 0.02 --resolution 0.1"
+  -DKIT=${SICONOS_KIT} -DFULL_LIMIT=ON "-DARGS=--step-deg 0.01 --sep-step-deg 0.05 --resolution 0.1"
   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_siconos_submission.cmake)
 # The same at the submission's default resolution, with coscad's jump-speed
 # toward the limit (a few minutes).

@@ -42,10 +42,12 @@ CHATTER_M = 1e-8
 # 2600 rpm): at eta 4.4e-15 lift-off 0.071 and 0.011 deg earlier, duration
 # +0.43 % and +0.037 %, largest gap +0.012 % and +0.016 %, re-contact
 # velocity +0.008 % and +0.010 %, separation speed -0.18 % (modified sine);
-# at 4.4e-16 every flight quantity within 3.5e-5. The tolerances are about
-# twice the 4.4e-15 differences: they cover the compliance left at that eta,
-# not numerical error (Siconos is within 2e-6 of the closed forms).
-TOL = {"lift_off.cam_angle_deg": ("abs", 0.15), "duration_deg": ("rel", 1e-2),
+# at 4.4e-16 every flight quantity within 3.5e-5. The tolerances cover the
+# compliance left at that eta (lift-off and duration as the kit's one_mass
+# tolerances, the gap, re-contact velocity and separation speed at about
+# twice to five times the differences), not numerical error: Siconos is
+# within 2e-6 of the closed forms.
+TOL = {"lift_off.cam_angle_deg": ("abs", 0.1), "duration_deg": ("rel", 1e-2),
        "separation_max_m": ("rel", 1e-3), "recontact_velocity_m_per_s": ("rel", 1e-3),
        "separation_speed_rpm": ("rel", 5e-3)}
 
@@ -103,7 +105,7 @@ def main(argv):
                     s, c = sub["flights"][0], flights[0]
                     for part in key.split("."):
                         s, c = s[part], c[part]
-                    pairs.append(("flights.0." + key, key, s, c))
+                    pairs.append(("flights.1." + key, key, s, c))
             elif bool(sub.get("flights")) != bool(flights):
                 print("fail    %-58s siconos %d, coscad %d" % (name + ".flights", len(sub.get("flights", [])),
                                                                  len(flights)))

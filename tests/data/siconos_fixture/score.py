@@ -90,9 +90,9 @@ def main(argv):
                 try:
                     v = value(fs, key)
                 except (KeyError, TypeError):
-                    print("     %-56s not submitted" % ("%s.flights.%d.%s" % (name, i, key)))
+                    print("     %-56s not submitted" % ("%s.flights.%d.%s" % (name, i + 1, key)))
                     continue
-                check(rows, name, "flights.%d.%s" % (i, key), v, value(fr, key), key)
+                check(rows, name, "flights.%d.%s" % (i + 1, key), v, value(fr, key), key)
     print("%d passed, %d failed" % (sum(rows), len(rows) - sum(rows)))
     return 0 if all(rows) else 1
 
