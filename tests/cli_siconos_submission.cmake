@@ -8,6 +8,8 @@
 #                  score.py; with FULL_LIMIT=ON also against coscad's full
 #                  model toward the one-mass limit (full_limit.py, with
 #                  JUMP_SPEED=ON its jump-speed too).
+#   KIT=fixture_compare  the fixture scored by `coscad compare --benchmark`
+#                  (the kit's per-tier compare, with the kit's tolerances).
 #   KIT=benchmark  the kit's one_mass_*.toml cases with a near-rigid contact,
 #                  scored by `coscad compare`.
 # ARGS: extra options of the submission (step, resolution).
@@ -36,6 +38,9 @@ foreach(kind good perturbed)
   message(STATUS "${kind} submission:\n${log}")
   if(KIT STREQUAL "benchmark")
     execute_process(COMMAND "${COSCAD}" compare "${WORK}/${kind}" RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+  elseif(KIT STREQUAL "fixture_compare")
+    execute_process(COMMAND "${COSCAD}" compare "${WORK}/${kind}" --benchmark "${SOURCE}/tests/data/siconos_fixture"
+      RESULT_VARIABLE rc OUTPUT_VARIABLE out)
   else()
     execute_process(COMMAND /usr/bin/python3 "${SOURCE}/tests/data/siconos_fixture/score.py" "${WORK}/${kind}"
       RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
