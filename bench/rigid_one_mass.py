@@ -47,6 +47,10 @@ class CaseError(ValueError):
     """A case the rigid one-mass model cannot take, with the reason."""
 
 
+class BadCase(CaseError):
+    """A case that is wrong: a missing key, a value out of its range."""
+
+
 # --------------------------------------------------------------------------
 # Motion laws: f(u), f'(u), f''(u) on u in [0, 1]
 
@@ -102,7 +106,7 @@ def motion_law(name, coefficients=()):
             "polynomial_4567": (0, 0, 0, 0, 35, -84, 70, -20),
             "user_polynomial": tuple(coefficients)}.get(name)
     if poly is None or not poly:
-        raise CaseError("program motion %r: expected one of cycloidal simple_harmonic parabolic "
+        raise BadCase("program motion %r: expected one of cycloidal simple_harmonic parabolic "
                         "modified_trapezoidal modified_sine polynomial_345 polynomial_4567 "
                         "user_polynomial (with coefficients)" % name)
 
@@ -123,27 +127,40 @@ class Program:
 
     def __init__(self, program):
         if "segment" not in program:
-            raise CaseError("program.segment: expected the case's segments, got none")
+            raise BadCase("program.segment: expected the case's segments, got none")
         self.segs = []
         start, level = 0.0, 0.0
-        for i, seg in enumerate(program["segment"]):
-            kind = {"dwell": 0, "rise": 1, "return": -1}.get(seg["kind"])
+        segments = program["segment"]
+        if not isinstance(segments, list) or not segments:
+            raise BadCase("program.segment: expected a list of segment tables, got %r" % (segments,))
+        for i, seg in enumerate(segments):
+            n = "program.segment.%d." % (i + 1)
+            if not isinstance(seg, dict):
+                raise BadCase("%s: expected a segment table, got %r" % (n[:-1], seg))
+            kind = {"dwell": 0, "rise": 1, "return": -1}.get(seg.get("kind"))
             if kind is None:
-                raise CaseError("program.segment.%d.kind: expected dwell, rise or return, got %r" % (i + 1, seg["kind"]))
+                raise BadCase("%skind: expected dwell, rise or return, got %r" % (n, seg.get("kind")))
             for key in ("table_file", "work_load_N"):
                 if key in seg:
-                    raise CaseError("program.segment.%d.%s: not in the rigid one-mass model" % (i + 1, key))
-            h = kind * seg.get("lift_m", program.get("lift_m", 0.0))
+                    raise CaseError("%s%s: not in the rigid one-mass model" % (n, key))
+            h = seg.get("lift_m", program.get("lift_m"))
+            if not isinstance(h, (int, float)) or isinstance(h, bool) or not 0.0 < h <= 1.0:
+                raise BadCase("%slift_m (or program.lift_m): expected a number in (0, 1] m, got %r" % (n, h))
+            h *= kind
             law = None
             if kind:
                 law = motion_law(seg.get("motion", program.get("motion")),
                                  seg.get("polynomial_coefficients", program.get("polynomial_coefficients", ())))
-            end = seg["end_deg"] * DEG
+            end = seg.get("end_deg")
+            if not isinstance(end, (int, float)) or isinstance(end, bool) or not start / DEG < end <= 360.0:
+                raise BadCase("%send_deg: expected a number in (%g, 360] deg (after the previous segment's "
+                                "end), got %r" % (n, start / DEG, end))
+            end *= DEG
             self.segs.append((kind, start, end, level, h, law))
             level += h
             start = end
         if abs(start - TWO_PI) > 1e-12 or abs(level) > 1e-9:
-            raise CaseError("program.segment: expected a program covering 0-360 deg that closes, "
+            raise BadCase("program.segment: expected a program covering 0-360 deg that closes, "
                             "got end %.6g deg, final level %.3g m" % (start / DEG, level))
         self.ends = [sg[2] for sg in self.segs]
 
@@ -190,13 +207,51 @@ def load_case(path):
         return tomllib.load(f)
 
 
-def _get(case, dotted):
+# The ranges of `coscad keys` for the keys read here: (low, high, low open, unit).
+RANGES = {
+    "speed_rpm": (0.0, 1e5, True, "rpm"),
+    "cam.roller_diameter_m": (0.0, 10.0, True, "m"),
+    "cam.base_circle_diameter_m": (0.0, 10.0, True, "m"),
+    "cam.contact_eta_m2_per_N": (0.0, 1e-6, True, "m^2/N"),
+    "cam.thickness_m": (0.0, 1.0, True, "m"),
+    "cam.contact_radius_cap_m": (0.0, 1e6, True, "m"),
+    "cam.offset_m": (-10.0, 10.0, False, "m"),
+    "follower.roller_mass_kg": (0.0, 1000.0, True, "kg"),
+    "follower.mass_kg": (0.0, 1000.0, True, "kg"),
+    "follower.friction_coefficient": (0.0, 2.0, False, "(dimensionless)"),
+    "follower.work_load_N": (-1e6, 1e6, False, "N"),
+    "spring.stiffness_N_per_m": (0.0, 1e10, True, "N/m"),
+    "spring.mass_kg": (0.0, 1000.0, True, "kg"),
+    "spring.initial_compression_m": (0.0, 10.0, False, "m"),
+    "spring.damping_ratio": (0.0, 10.0, False, "(dimensionless)"),
+    "spring.irs0_lumped_mass_fraction": (0.0, 1.0, False, "(dimensionless)"),
+}
+
+
+def _get(case, dotted, default=None):
+    """A case value; a number is checked against RANGES."""
     node = case
     for part in dotted.split("."):
         if not isinstance(node, dict) or part not in node:
-            raise CaseError("%s: required by the rigid one-mass model, missing from the case" % dotted)
+            if default is not None:
+                return default
+            raise BadCase("%s: required by the rigid one-mass model, missing from the case" % dotted)
         node = node[part]
+    if dotted in RANGES:
+        lo, hi, lo_open, unit = RANGES[dotted]
+        ok = isinstance(node, (int, float)) and not isinstance(node, bool) and math.isfinite(node) \
+            and (node > lo if lo_open else node >= lo) and node <= hi
+        if not ok:
+            raise BadCase("%s: expected a number in %s%g, %g] %s, got %r"
+                            % (dotted, "(" if lo_open else "[", lo, hi, unit, node))
     return node
+
+
+def _cycles(case):
+    c = _get(case, "cycles")
+    if not isinstance(c, int) or isinstance(c, bool) or not 1 <= c <= 1000:
+        raise BadCase("cycles: expected an integer in [1, 1000], got %r" % (c,))
+    return c
 
 
 def case_parameters(case):
@@ -221,7 +276,7 @@ def case_parameters(case):
     m_rs = _get(case, "spring.mass_kg")
     delta = _get(case, "spring.initial_compression_m")
     zeta_rs = _get(case, "spring.damping_ratio")
-    lumped = case.get("spring", {}).get("irs0_lumped_mass_fraction", 0.0)
+    lumped = _get(case, "spring.irs0_lumped_mass_fraction", default=0.0)
     cam = {k: _get(case, "cam." + k) for k in ("roller_diameter_m", "base_circle_diameter_m",
                                                "contact_eta_m2_per_N", "thickness_m",
                                                "contact_radius_cap_m", "offset_m")}
@@ -235,7 +290,7 @@ def case_parameters(case):
         F_p=f_p,
         F0=f_p + _get(case, "follower.work_load_N"),
         w=_get(case, "speed_rpm") * TWO_PI / 60.0,
-        cycles=int(case.get("cycles", 1)),
+        cycles=_cycles(case),
         k_h_base=k_h,
         offset_m=cam["offset_m"],
         r0_m=0.5 * (cam["roller_diameter_m"] + cam["base_circle_diameter_m"]),
@@ -399,7 +454,11 @@ def main(argv):
     if not argv or argv[0].startswith("-"):
         print(__doc__.split("\n\n")[-1].strip(), file=sys.stderr)
         return 2
-    case = load_case(argv[0])
+    try:
+        case = load_case(argv[0])
+    except (OSError, ValueError) as e:
+        print("rigid_one_mass.py: %s: expected a readable TOML or JSON case: %s" % (argv[0], e), file=sys.stderr)
+        return 2
     rest = argv[1:]
     reference = "--reference" in rest
     rest = [r for r in rest if r != "--reference"]

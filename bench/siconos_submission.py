@@ -291,7 +291,15 @@ def main(argv):
                   file=sys.stderr)
             return 2
         try:
-            doc = solve_case(rigid.load_case(path), a)
+            case = rigid.load_case(path)
+        except (OSError, ValueError) as e:   # tomllib.TOMLDecodeError and json errors are ValueErrors
+            print("siconos_submission.py: %s: expected a readable TOML or JSON case: %s" % (path, e), file=sys.stderr)
+            return 2
+        try:
+            doc = solve_case(case, a)
+        except rigid.BadCase as e:
+            print("siconos_submission.py: %s: %s" % (path, e), file=sys.stderr)
+            return 2
         except rigid.CaseError as e:
             print("%-32s not covered: %s" % (name, e))
             continue

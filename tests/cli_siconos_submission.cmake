@@ -22,6 +22,17 @@ if(KIT STREQUAL "benchmark")
 else()
   set(cases_dir "${SOURCE}/tests/data/siconos_fixture/cases")
 endif()
+# Bad input stops with the file, the key, its range and the value.
+file(READ "${SOURCE}/tests/data/siconos_fixture/cases/one_mass_cycloidal_contact.toml" good_case)
+string(REPLACE "speed_rpm = 1500.0" "speed_rpm = -5.0" bad_case "${good_case}")
+file(WRITE "${WORK}/bad_cases/one_mass_bad_speed.toml" "${bad_case}")
+execute_process(COMMAND /usr/bin/python3 "${SOURCE}/bench/siconos_submission.py" "${WORK}/bad"
+    --cases-dir "${WORK}/bad_cases" --no-separation-speed
+  RESULT_VARIABLE rc OUTPUT_VARIABLE log ERROR_VARIABLE err)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "one_mass_bad_speed\.toml: speed_rpm: expected a number in \(0, 100000\] rpm, got -5\.0"
+   OR EXISTS "${WORK}/bad/one_mass_bad_speed.json")
+  message(FATAL_ERROR "a speed out of range did not stop the submission with its message (rc ${rc}):\n${log}\n${err}")
+endif()
 separate_arguments(extra_args UNIX_COMMAND "${ARGS}")
 list(APPEND extra_args ${kit_args})
 foreach(kind good perturbed)
