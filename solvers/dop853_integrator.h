@@ -186,15 +186,13 @@ struct Dop853Tableau {
                                   {8, 0.733846688281611857341361741547},
                                   {11, 0.220588235294117647058823529412e-1}});
 
-  // The weight of k_j in a row: a[row] for row = 1..15; e5, e3 = b - bhh
-  // and the dense rows d[0..3] for the negative rows below.
+  // The weight of k_j in a row: a[row] for row = 1..15; e5 and the dense
+  // rows d[0..3] for the negative rows below.
   static constexpr int kE5Row = -1;
-  static constexpr int kE3Row = -2;
   static constexpr int kDenseRow0 = -3;  // d[m] is row kDenseRow0 - m
   static constexpr double coefficient(int row_index, std::size_t j) {
     if (row_index >= 0) return a[static_cast<std::size_t>(row_index)][j];
     if (row_index == kE5Row) return e5[j];
-    if (row_index == kE3Row) return j < kFsalStage ? a[kFsalStage][j] - bhh[j] : 0.0;
     return d[static_cast<std::size_t>(kDenseRow0 - row_index)][j];
   }
 };
@@ -221,20 +219,29 @@ class Dop853DenseOutput : public RkDenseOutput<Dop853DenseOutput, 8> {
   // k[j] = stage derivative j, all 16 (k[12] = f(t1, x1)).
   void assign(double t0, double t1, std::span<const double> x0, std::span<const double> x1,
               const std::array<std::vector<double>, Dop853Tableau::kStages>& k) {
+    const double* kp[Dop853Tableau::kStages];
+    for (std::size_t j = 0; j < k.size(); ++j) kp[j] = k[j].data();
+    assign(t0, t1, x0.data(), x1.data(), kp, x1_.size());
+  }
+  // The same from the stage pointers, n = the state size (std::size_t, or a
+  // std::integral_constant when it is known at compile time): r0..r3 and the
+  // four dense rows r4..r7 in one pass over the components, each k_j read
+  // once (RkStageSums::combine_many, the bits of four combine() calls).
+  template <class Count>
+  void assign(double t0, double t1, const double* x0, const double* x1, const double* const* k,
+              Count n) {
     using T = Dop853Tableau;
     using Sums = RkStageSums<T>;
     t0_ = t0;
     t1_ = t1;
     const double h = t1 - t0;
-    const std::size_t n = x1_.size();
-    for (std::size_t i = 0; i < n; ++i) set_hermite(i, h, x0[i], x1[i], k[0][i], k[T::kFsalStage][i]);
-    const double* kp[T::kStages];
-    for (int j = 0; j < T::kStages; ++j) kp[j] = k[static_cast<std::size_t>(j)].data();
-    constexpr auto all = std::make_index_sequence<T::kStages>{};
-    Sums::combine<T::kDenseRow0, false>(r_[4].data(), nullptr, h, n, kp, all);
-    Sums::combine<T::kDenseRow0 - 1, false>(r_[5].data(), nullptr, h, n, kp, all);
-    Sums::combine<T::kDenseRow0 - 2, false>(r_[6].data(), nullptr, h, n, kp, all);
-    Sums::combine<T::kDenseRow0 - 3, false>(r_[7].data(), nullptr, h, n, kp, all);
+    const double* f0 = k[0];
+    const double* f1 = k[T::kFsalStage];
+    for (std::size_t i = 0; i < n; ++i) set_hermite(i, h, x0[i], x1[i], f0[i], f1[i]);
+    double* const rows[4] = {r_[4].data(), r_[5].data(), r_[6].data(), r_[7].data()};
+    Sums::combine_many(std::integer_sequence<int, T::kDenseRow0, T::kDenseRow0 - 1, T::kDenseRow0 - 2,
+                                             T::kDenseRow0 - 3>{},
+                       rows, h, n, k, std::make_index_sequence<T::kStages>{});
   }
 };
 
@@ -270,48 +277,87 @@ class Dop853Integrator
                  std::span<const double> x, Work& w, double* g) const {
     const std::array<double*, T::kStages> k = stage_pointers(w);
     if constexpr (SecondOrderSplitSystem<System>) {
-      with_half_size(system, x.size(), [&](auto n) { split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n); });
+      return with_half_size(system, x.size(), [&](auto n) {
+        split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n);
+        // k_12 (the next step's k_0) feeds no later state of this step.
+        check_stage_derivative<kFsalStage>(k[kFsalStage], x.size(), t, h, t_next, x);
+        return error_square(x, w, k.data(), h, twice(n));
+      });
     } else {
       stages<1, kFsalStage>(system, t, h, t_next, x, w, k.data(), g);
+      check_stage_derivative<kFsalStage>(k[kFsalStage], x.size(), t, h, t_next, x);
+      return error_square(x, w, k.data(), h, x.size());
     }
-    // k_12 (the next step's k_0) feeds no later state of this step.
-    check_stage_derivative<kFsalStage>(k[kFsalStage], x.size(), t, h, t_next, x);
-    return error_square(x, w, k.data(), h);
   }
 
-  // err^2 = E5^2 / (n (E5 + 0.01 E3)) (see the header comment).
-  double error_square(std::span<const double> x, Work& w, const double* const* k, double h) const {
-    const std::size_t n = x.size();
+  // err^2 = E5^2 / (n (E5 + 0.01 E3)) (see the header comment), n = x.size()
+  // (std::size_t or a std::integral_constant). e5 is its row of the tableau;
+  // e3 = h sum_j (b_j - bhh_j) k_j is taken, as Hairer's code takes it, as
+  // (x_new - x) - h (bhh_0 k_0 + bhh_8 k_8 + bhh_11 k_11): three terms
+  // instead of eight (x_new - x = h sum_j b_j k_j up to a rounding of x,
+  // far below the error it measures).
+  template <class Count>
+  double error_square(std::span<const double> x, Work& w, const double* const* k, double h,
+                      Count n) const {
     constexpr auto weights = std::make_index_sequence<kFsalStage>{};
     Sums::combine<T::kE5Row, false>(w.xs.data(), nullptr, h, n, k, weights);
-    Sums::combine<T::kE3Row, false>(w.xs2.data(), nullptr, h, n, k, weights);
     if (n == 0) return 0.0;
-    double e5 = 0.0;
-    double e3 = 0.0;
+    constexpr double bhh0 = T::bhh[0], bhh8 = T::bhh[8], bhh11 = T::bhh[11];
+    const double* const k0 = k[0];
+    const double* const k8 = k[8];
+    const double* const k11 = k[11];
+    const double* const e5 = w.xs.data();
+    const double* const x_new = w.x_new.data();
+    double sum5[2] = {0.0, 0.0};
+    double sum3[2] = {0.0, 0.0};
     for (std::size_t i = 0; i < n; ++i) {
-      const double sk = error_scale(x[i], w.x_new[i]);
-      const double r5 = integrator_detail::scaled(w.xs[i], sk);
-      const double r3 = integrator_detail::scaled(w.xs2[i], sk);
-      e5 += r5 * r5;
-      e3 += r3 * r3;
+      const double sk = error_scale(x[i], x_new[i]);
+      const double e3 = (x_new[i] - x[i]) - h * (bhh0 * k0[i] + bhh8 * k8[i] + bhh11 * k11[i]);
+      double r5 = 0.0;
+      double r3 = 0.0;
+      if (sk > 0.0) {
+        const double inverse = 1.0 / sk;
+        r5 = e5[i] * inverse;
+        r3 = e3 * inverse;
+      } else {
+        r5 = integrator_detail::scaled(e5[i], sk);
+        r3 = integrator_detail::scaled(e3, sk);
+      }
+      sum5[i % 2] += r5 * r5;
+      sum3[i % 2] += r3 * r3;
     }
-    double deno = e5 + kErr3Weight * e3;
+    const double err5 = sum5[0] + sum5[1];
+    const double err3 = sum3[0] + sum3[1];
+    double deno = err5 + kErr3Weight * err3;
     if (!(deno > 0.0)) deno = 1.0;  // DOP853: both estimates zero
-    return e5 * e5 / (static_cast<double>(n) * deno);
+    return err5 * err5 / (static_cast<double>(n) * deno);
   }
 
   // The three dense-output stages and the continuous extension of the step.
+  // A SecondOrderSplitSystem takes stages 13 and 14 as a pair and 15 alone
+  // (ExplicitRkStages::split_pair, split_stage), with the same results.
   template <OdeSystem System>
   void build_dense(const System& system, Dense& dense, double t, double t_next,
                    std::span<const double> x, Work& w, Stats& stats) const {
     const double h = t_next - t;
     const std::array<double*, T::kStages> k = stage_pointers(w);
-    stages<kFsalStage + 1, T::kStages - 1>(system, t, h, t_next, x, w, k.data(), nullptr);
-    // k_15 feeds no later state (only the dense rows).
-    check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], x.size(), t, h, t_next, x);
+    auto finish = [&](auto size) {
+      // k_15 feeds no later state (only the dense rows).
+      check_stage_derivative<T::kStages - 1>(k[T::kStages - 1], x.size(), t, h, t_next, x);
+      dense.assign(t, t_next, x.data(), w.x_new.data(), k.data(), size);
+    };
+    if constexpr (SecondOrderSplitSystem<System>) {
+      with_half_size(system, x.size(), [&](auto n) {
+        split_pair<kFsalStage + 1>(system, t, h, t_next, x, w, k.data(), nullptr, n);
+        split_stage<kFsalStage + 3>(system, t, h, t_next, x, w, k.data(), n);
+        finish(twice(n));
+      });
+    } else {
+      stages<kFsalStage + 1, T::kStages - 1>(system, t, h, t_next, x, w, k.data(), nullptr);
+      finish(x.size());
+    }
     stats.rhs_evaluations += kDenseStages;
     stats.dense_output_stages += kDenseStages;
-    dense.assign(t, t_next, x, w.x_new, w.k);
   }
 };
 

@@ -162,7 +162,9 @@ class ExplicitRkController {
       return false;
     }
     const double err = std::sqrt(err2);
-    const double factor = o.safety * inverse_fac_err * std::pow(history.err_old, o.beta);
+    // err_old^0 = 1 exactly: no power for an I controller (beta = 0, DOP853's default).
+    const double lund = o.beta == 0.0 ? 1.0 : std::pow(history.err_old, o.beta);
+    const double factor = o.safety * inverse_fac_err * lund;
     h_next = h_step * std::clamp(factor, o.min_factor, o.max_factor);
     if (history.last_rejected) h_next = std::min(h_next, h_step);
     history.err_old = std::max(err, kMinErrOld);

@@ -6,6 +6,7 @@
 // is known at compile time.
 #pragma once
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -97,6 +98,49 @@ struct RkStageSums {
   static bool combine(double* out, const double* base, double h, Count n,
                       const double* const* k, std::index_sequence<J...>) {
     return combine_rows<Row, WithBase, Count, J...>(out, base, h, n, k[J]...);
+  }
+
+  // out[r][q] = h sum_j coefficient(Rows[r], j) k_j[q] for every row r at
+  // once (no base): each row's sum with the operations and order of
+  // combine(), so the same bits, but each k_j[q] is loaded once for all the
+  // rows (the four dense-output rows of DOP853 read the same twelve k_j).
+  template <int... Rows, class Count, std::size_t... J>
+  static void combine_many(std::integer_sequence<int, Rows...>, double* const* out, double h,
+                           Count n, const double* const* k, std::index_sequence<J...>) {
+    many_rows<std::integer_sequence<int, Rows...>, Count, J...>(out, h, n, k[J]...);
+  }
+  template <class RowSeq, class Count, std::size_t... J>
+  static void many_rows(double* const* __restrict out, double h, Count n, StageDerivative<J>... kj) {
+    constexpr std::size_t kRows = RowSeq::size();
+    auto rows = []<int... Rows>(std::integer_sequence<int, Rows...>) {
+      return std::array<int, kRows>{Rows...};
+    };
+    static constexpr std::array<int, kRows> row = rows(RowSeq{});
+    const Pair hh = {h, h};
+    std::size_t q = 0;
+    for (; q + 2 <= n; q += 2) {
+      Pair sum[kRows] = {};
+      auto add_j = [&]<std::size_t Jj>(Pair kjq) {
+        [&]<std::size_t... R>(std::index_sequence<R...>) {
+          (add_term<row[R], Jj>(sum[R], kjq), ...);
+        }(std::make_index_sequence<kRows>{});
+      };
+      (add_j.template operator()<J>(load_pair(kj + q)), ...);
+      for (std::size_t r = 0; r < kRows; ++r) {
+        const Pair v = hh * sum[r];
+        std::memcpy(out[r] + q, &v, sizeof v);
+      }
+    }
+    for (; q < n; ++q) {
+      double sum[kRows] = {};
+      auto add_j = [&]<std::size_t Jj>(double kjq) {
+        [&]<std::size_t... R>(std::index_sequence<R...>) {
+          (add_term<row[R], Jj>(sum[R], kjq), ...);
+        }(std::make_index_sequence<kRows>{});
+      };
+      (add_j.template operator()<J>(kj[q]), ...);
+      for (std::size_t r = 0; r < kRows; ++r) out[r][q] = h * sum[r];
+    }
   }
 };
 

@@ -195,12 +195,12 @@ class ExplicitRkStages {
     for (std::size_t j = 0; j < kv.size(); ++j) kv[j] = k[j] + n;
     double* const xi = w.xs.data();
     double* const xj = last ? w.x_new.data() : w.xs2.data();
-    // Stage I's state, whole; its velocities are its position derivatives.
-    bool finite = Sums::template combine<I, true>(xi, x.data(), h, n, k, std::make_index_sequence<I>{});
-    finite = Sums::template combine<I, true>(xi + n, x.data() + n, h, n, kv.data(),
-                                             std::make_index_sequence<I>{}) &&
-             finite;
-    if (!finite) stage_state_failure<I>(xi, k, t, h, t_next, x);
+    // Stage I's state, whole, in one pass over both halves (the same
+    // operations on each component as two passes, one pair fewer where the
+    // half is odd); its velocities are its position derivatives.
+    const bool finite_i =
+        Sums::template combine<I, true>(xi, x.data(), h, size, k, std::make_index_sequence<I>{});
+    if (!finite_i) stage_state_failure<I>(xi, k, t, h, t_next, x);
     copy_half(k[I], xi + n, n);
     // Stage J's positions; then both stages' position terms, side by side.
     const bool positions_finite =
@@ -211,7 +211,7 @@ class ExplicitRkStages {
     const typename System::PositionTerms terms_j = system.position_terms(tj, xj);
     system.accelerations(ti, xi, xi + n, terms_i, k[I] + n);
     // Stage J's velocities, with stage I's accelerations.
-    finite = Sums::template combine<J, true>(xj + n, x.data() + n, h, n, kv.data(),
+    const bool finite = Sums::template combine<J, true>(xj + n, x.data() + n, h, n, kv.data(),
                                              std::make_index_sequence<J>{}) &&
              positions_finite;
     if (!finite) stage_state_failure<J>(xj, k, t, h, t_next, x);
@@ -221,6 +221,24 @@ class ExplicitRkStages {
       if (g) system.values_with(tj, std::span<const double>(xj, size), terms_j,
                                 std::span<double>(g, w.g_new.size()));
     }
+  }
+
+  // Stage I alone of a SecondOrderSplitSystem (a stage after the FSAL one:
+  // DOP853's last dense-output stage), with the arithmetic and checks of
+  // stage() and so the same results. n = x.size() / 2.
+  template <int I, SecondOrderSplitSystem System, class Half>
+  static void split_stage(const System& system, double t, double h, double t_next,
+                          std::span<const double> x, Work& w, double* const* k, Half n) {
+    static_assert(I > Method::kFsalStage, "split_stage is for stages after the FSAL one");
+    using Sums = typename Method::Sums;
+    double* const xi = w.xs.data();
+    const bool finite =
+        Sums::template combine<I, true>(xi, x.data(), h, twice(n), k, std::make_index_sequence<I>{});
+    if (!finite) stage_state_failure<I>(xi, k, t, h, t_next, x);
+    copy_half(k[I], xi + n, n);
+    const double ti = stage_time<I>(t, h, t_next);
+    const typename System::PositionTerms terms = system.position_terms(ti, xi);
+    system.accelerations(ti, xi, xi + n, terms, k[I] + n);
   }
 
   // The pairs (First, First + 1), (First + 2, First + 3), .. up to the FSAL stage.
