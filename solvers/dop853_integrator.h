@@ -38,8 +38,12 @@
 // comment; the code is solvers/explicit_rk_driver.h, shared), with "Dop853Integrator"
 // in the messages. Differences from Hairer's code: f(t_{n+1}, x_{n+1}) is
 // evaluated in every trial step (Hairer's only after acceptance: one rhs call
-// more per rejected step, and the event functions come with it), and there
-// is no stiffness detection.
+// more per rejected step, and the event functions come with it); a step
+// whose last 30 % (kAlignFraction) holds an output time is shortened to end
+// there, so that time reads the step's end state, of order 8, and needs no
+// dense output (its 3 stages and 4 rows); and there is no stiffness
+// detection (in Hairer's code it only stops a run it diagnoses as stiff; it
+// saves no step).
 //
 // Statistics: ExplicitRkStats. Each step attempt costs exactly 12 rhs calls
 // (stages 2..13, stage 1 is FSAL), each dense output built 3, so
@@ -265,6 +269,10 @@ class Dop853Integrator
   static constexpr int kStagesPerStep = 12;  // stages 2..13 (stage 1 is FSAL)
   static constexpr int kDenseStages = 3;     // stages 14..16, for the dense output only
   static constexpr int kInitialStepOrder = 8;
+  // A step whose last 30 % holds an output time ends there (ExplicitRkDriver:
+  // the output is then the step's end state, without the 3 dense stages);
+  // 0.3 measured best of 0, 0.1 .. 0.5 on the basic case (time at matched error).
+  static constexpr double kAlignFraction = 0.3;
   static constexpr double kErr3Weight = 0.01;  // DOP853: err = E5 / sqrt(n (E5 + 0.01 E3))
 
   double controller_exponent() const { return 1.0 / 8.0 - 0.2 * options_.beta; }
@@ -279,14 +287,11 @@ class Dop853Integrator
     if constexpr (SecondOrderSplitSystem<System>) {
       return with_half_size(system, x.size(), [&](auto n) {
         split_pairs<1>(system, t, h, t_next, x, w, k.data(), g, n);
-        // k_12 (the next step's k_0) feeds no later state of this step.
-        check_stage_derivative<kFsalStage>(k[kFsalStage], x.size(), t, h, t_next, x);
-        return error_square(x, w, k.data(), h, twice(n));
+        return error_square(t, h, t_next, x, w, k.data(), twice(n));
       });
     } else {
       stages<1, kFsalStage>(system, t, h, t_next, x, w, k.data(), g);
-      check_stage_derivative<kFsalStage>(k[kFsalStage], x.size(), t, h, t_next, x);
-      return error_square(x, w, k.data(), h, x.size());
+      return error_square(t, h, t_next, x, w, k.data(), x.size());
     }
   }
 
@@ -295,10 +300,11 @@ class Dop853Integrator
   // e3 = h sum_j (b_j - bhh_j) k_j is taken, as Hairer's code takes it, as
   // (x_new - x) - h (bhh_0 k_0 + bhh_8 k_8 + bhh_11 k_11): three terms
   // instead of eight (x_new - x = h sum_j b_j k_j up to a rounding of x,
-  // far below the error it measures).
+  // far below the error it measures). k_12 (the next step's k_0), which
+  // feeds no later state of this step, is checked in the same pass.
   template <class Count>
-  double error_square(std::span<const double> x, Work& w, const double* const* k, double h,
-                      Count n) const {
+  double error_square(double t, double h, double t_next, std::span<const double> x, Work& w,
+                      const double* const* k, Count n) const {
     constexpr auto weights = std::make_index_sequence<kFsalStage>{};
     Sums::combine<T::kE5Row, false>(w.xs.data(), nullptr, h, n, k, weights);
     if (n == 0) return 0.0;
@@ -308,9 +314,12 @@ class Dop853Integrator
     const double* const k11 = k[11];
     const double* const e5 = w.xs.data();
     const double* const x_new = w.x_new.data();
+    const double* const k12 = k[kFsalStage];
     double sum5[2] = {0.0, 0.0};
     double sum3[2] = {0.0, 0.0};
+    double k12_zero = 0.0;  // k - k is 0 for a finite k, NaN otherwise
     for (std::size_t i = 0; i < n; ++i) {
+      k12_zero += k12[i] - k12[i];
       const double sk = error_scale(x[i], x_new[i]);
       const double e3 = (x_new[i] - x[i]) - h * (bhh0 * k0[i] + bhh8 * k8[i] + bhh11 * k11[i]);
       double r5 = 0.0;
@@ -326,6 +335,7 @@ class Dop853Integrator
       sum5[i % 2] += r5 * r5;
       sum3[i % 2] += r3 * r3;
     }
+    if (!(k12_zero == 0.0)) check_stage_derivative<kFsalStage>(k12, n, t, h, t_next, x);
     const double err5 = sum5[0] + sum5[1];
     const double err3 = sum3[0] + sum3[1];
     double deno = err5 + kErr3Weight * err3;

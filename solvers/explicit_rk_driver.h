@@ -152,6 +152,14 @@ class ExplicitRkDriver : public ExplicitRkController<Options>,
           integrator_detail::step_underflow(Method::kName, t, h, h_min, x);
         }
         t_next = (t + (1.0 + kLastStepStretch) * h >= t_end) ? t_end : t + h;
+        if constexpr (aligns_with_output()) {
+          // An output time in the last part of the step: end the step there
+          // and report the step's end state, without the dense output.
+          if (next_out < output_times.size()) {
+            const double t_out = output_times[next_out];
+            if (t_out < t_next && t_out > t + (1.0 - align_fraction()) * (t_next - t)) t_next = t_out;
+          }
+        }
       }
       const double h_step = t_next - t;
       double* const g_fused = fused_events ? w.g_new.data() : nullptr;
@@ -245,7 +253,13 @@ class ExplicitRkDriver : public ExplicitRkController<Options>,
         }
       }
       if (!event_fired) {
-        if (next_out < output_times.size() && output_times[next_out] <= t_next) ensure_dense();
+        // An output time at the step's end only needs the end state (the
+        // dense output returns it bit for bit there).
+        if (next_out < output_times.size() && output_times[next_out] < t_next) ensure_dense();
+        if (!dense_ready && next_out < output_times.size() && output_times[next_out] == t_next) {
+          observer(t_next, std::span<const double>(w.x_new));
+          ++next_out;
+        }
         report(observer, output_times, next_out, t_next, dense, w.x_out);
         t = t_next;
         std::copy(w.x_new.begin(), w.x_new.end(), x.begin());
@@ -294,6 +308,10 @@ class ExplicitRkDriver : public ExplicitRkController<Options>,
     double previous = t0;
     for (std::size_t i = 0; i < output_times.size(); ++i) {
       const double ti = output_times[i];
+      if ((ti >= t0 && ti <= t_end) && (i == 0 || ti > previous)) {
+        previous = ti;
+        continue;  // the message's name only for a bad time (a grid has 1e4 of them)
+      }
       const std::string name = "output_times[" + std::to_string(i) + "]";
       if (!(ti >= t0 && ti <= t_end)) {
         bad_setting(name, "in [t0, t_end] = [" + format_value(t0) + ", " + format_value(t_end) + "]",
@@ -321,6 +339,24 @@ class ExplicitRkDriver : public ExplicitRkController<Options>,
       dense.evaluate(times[next], buf);
       observer(times[next], std::span<const double>(buf));
       ++next;
+    }
+  }
+
+  // Whether the method ends a step at an output time in its last
+  // Method::kAlignFraction (DOP853, whose dense output costs 3 stages) rather
+  // than only where its controller puts it (RK45).
+  static constexpr bool aligns_with_output() {
+    if constexpr (requires { Method::kAlignFraction; }) {
+      return Method::kAlignFraction > 0.0;
+    } else {
+      return false;
+    }
+  }
+  static constexpr double align_fraction() {
+    if constexpr (requires { Method::kAlignFraction; }) {
+      return Method::kAlignFraction;
+    } else {
+      return 0.0;
     }
   }
 
