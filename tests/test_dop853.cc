@@ -156,6 +156,69 @@ TEST_CASE("Adaptive error follows the tolerance, with fewer rhs calls than RK45"
   CHECK(errors[2] < 0.1 * errors[1]);
 }
 
+TEST_CASE("An output time in the last 30 % of a step ends it, and reads the step's end state", "[dop853]") {
+  const Oscillator osc;
+  constexpr double kTEnd = 2.0;
+  constexpr std::size_t kIntervals = 30;  // a grid time every 0.067 s, about one a step (27 steps)
+  const std::vector<double> grid = uniform_grid(0.0, kTEnd / kIntervals, kIntervals);
+  Dop853Options o;
+  o.rtol = 1e-8;
+  o.atol = 1e-11;
+  struct Step {
+    double t0, t1;
+    std::vector<double> x1;
+  };
+  // Run 1 sees every step (on_step builds each dense output, which moves no step).
+  std::vector<Step> steps;
+  std::vector<std::vector<double>> out1;
+  auto keep = [&](std::vector<std::vector<double>>& out) {
+    return [&out](double, std::span<const double> x) { out.emplace_back(x.begin(), x.end()); };
+  };
+  auto on_step = [&](const Dop853DenseOutput& d) {
+    steps.push_back({d.t_begin(), d.t_end(), {d.state_end().begin(), d.state_end().end()}});
+  };
+  std::vector<double> x{1.0, 0.0};
+  Dop853Integrator(o).integrate(osc, x, 0.0, kTEnd, grid, keep(out1), NoEvents{},
+                                integrator_detail::IgnoreEvent{}, on_step);
+  // Run 2, as the engine runs it: a dense output only where a grid time lies inside a step.
+  std::vector<std::vector<double>> out2;
+  std::vector<double> x2{1.0, 0.0};
+  const Dop853Stats s = Dop853Integrator(o).integrate(osc, x2, 0.0, kTEnd, grid, keep(out2));
+  REQUIRE(out1.size() == grid.size());
+  REQUIRE(out2 == out1);  // the same steps, the same outputs, to the bit
+  std::size_t at_end = 0, inside = 0, steps_with_inside = 0;
+  std::size_t k = 0;
+  for (std::size_t g = 1; g < grid.size(); ++g) {
+    while (k < steps.size() && steps[k].t1 < grid[g]) ++k;
+    REQUIRE(k < steps.size());
+    const Step& st = steps[k];
+    const bool first_in_step = grid[g - 1] <= st.t0;
+    INFO("grid time " << grid[g] << " in the step [" << st.t0 << ", " << st.t1 << "]");
+    if (grid[g] == st.t1) {
+      ++at_end;
+      CHECK(out1[g] == st.x1);  // the end state itself
+    } else {
+      ++inside;
+      // The step's first grid time is not in its last 30 % (up to the
+      // rounding of t0 + 0.7 h); later ones may be.
+      if (first_in_step) CHECK(grid[g] - st.t0 <= 0.7 * (st.t1 - st.t0) * (1.0 + 1e-12));
+    }
+  }
+  for (const Step& st : steps) {
+    bool any = false;
+    for (double t : grid) any = any || (t > st.t0 && t < st.t1);
+    steps_with_inside += any ? 1 : 0;
+  }
+  INFO(at_end << " grid times at a step's end, " << inside << " inside a step, " << steps.size() << " steps");
+  CHECK(at_end > 1);  // more than t_end itself
+  CHECK(inside > 0);
+  CHECK(s.steps == steps.size());
+  // 3 dense-output stages for each step with a grid time inside it, none for the others.
+  CHECK(s.dense_output_stages == 3 * steps_with_inside);
+  CHECK(s.rhs_evaluations ==
+        12 * (s.steps + s.rejected_steps) + s.dense_output_stages + s.initial_step_probes + s.restarts);
+}
+
 TEST_CASE("Events are located as RK45 locates them", "[dop853]") {
   // g = q = cos(2 pi t): zeros at t = 1/4 + k/2; 2 s hold four of them.
   const Oscillator osc;
