@@ -112,6 +112,9 @@ add_library(coscad_engine
   engine/distributed.cc
   engine/process_memory.cc
   engine/sweep.cc
+  engine/sensitivity.cc
+  engine/design.cc
+  engine/morris.cc
   engine/resources.cc
   engine/api.cc
 )
@@ -154,10 +157,12 @@ add_library(coscad_reports
   reports/figure_files.cc
   reports/figures_script.cc
   reports/benchmark_tables.cc
+  reports/tornado_chart.cc
 )
 target_link_libraries(coscad_reports PUBLIC coscad_validation)
 
-add_executable(coscad cli/main.cc cli/commands.cc cli/validate_command.cc cli/report_figures.cc)
+add_executable(coscad cli/main.cc cli/commands.cc cli/validate_command.cc cli/report_figures.cc
+  cli/sensitivity_command.cc)
 target_link_libraries(coscad PRIVATE coscad_engine coscad_validation coscad_reports
   CLI11::CLI11 fmt::fmt tomlplusplus::tomlplusplus)
 target_compile_definitions(coscad PRIVATE COSCAD_VERSION="${PROJECT_VERSION}"

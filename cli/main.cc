@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/sensitivity_command.h"
 #include "cli/commit.h"  // generated: COSCAD_COMMIT (cmake/commit_header.cmake)
 #include "engine/distributed.h"
 #include "engine/process_memory.h"
@@ -106,6 +107,35 @@ int main(int argc, char** argv) {
   profile->add_option("--svg", pr_opts.svg, "draw the cam, base circle, pitch curve and roller to FILE");
   profile->add_option("--step", pr_opts.step_deg, "cam angle step in degrees (default 0.1)");
   profile->add_option("--roller-at", pr_opts.roller_at_deg, "cam angle of the roller drawn in the SVG (default 0)");
+  coscad::cli::SensitivityCliOptions sens_opts;
+  CLI::App* sensitivity = app.add_subcommand("sensitivity", "derivatives and elasticities of every criterion to the keys "
+                                                            "(tornado charts); with --ranges a Morris screening");
+  add_case_options(sensitivity, sens_opts.common);
+  sensitivity->add_option("--keys", sens_opts.keys, "K1,K2,... numeric case keys (default: every physical key)");
+  sensitivity->add_option("--criteria", sens_opts.criteria, "C1,C2,... criteria by dotted name (default: all)");
+  sensitivity->add_flag("--jump-speed", sens_opts.jump_speed, "include the jump onset (jump_onset_rpm)");
+  sensitivity->add_option("--step", sens_opts.step, "relative step h/x of the larger step (default 1e-3)");
+  sensitivity->add_option("--jump-step", sens_opts.jump_step, "relative step for the jump onset (default 1e-2)");
+  sensitivity->add_flag("--keep-solver", sens_opts.keep_solver, "run on the case's solver (default: rk45 at rtol 1e-10)");
+  sensitivity->add_option("--threads", sens_opts.threads, "worker threads (default: every core)")->check(CLI::Range(1, 1024));
+  sensitivity->add_option("--plot", sens_opts.plot_dir, "draw a tornado chart per criterion (PNG and SVG) into DIR");
+  sensitivity->add_option("--ranges", sens_opts.ranges, "CSV key,low,high per line: Morris screening over the ranges");
+  sensitivity->add_option("--trajectories", sens_opts.trajectories, "Morris trajectories (default 10)");
+  sensitivity->add_option("--levels", sens_opts.levels, "Morris grid levels, even (default 4)");
+  sensitivity->add_option("--seed", sens_opts.seed, "seed of the Morris trajectories (default 1)")
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{9007199254740992}));
+  coscad::cli::DesignSpringCliOptions spring_opts;
+  coscad::cli::DesignFlywheelCliOptions flywheel_opts;
+  CLI::App* design = app.add_subcommand("design", "size the return spring or the flywheel");
+  design->require_subcommand(1);
+  CLI::App* design_spring = design->add_subcommand("spring", "least preload (with --rate, also the rate) for a jump margin");
+  add_case_options(design_spring, spring_opts.common);
+  design_spring->add_option("--target-rpm", spring_opts.target_rpm, "the operating speed in rpm")->required();
+  design_spring->add_option("--margin", spring_opts.margin, "jump onset / target speed (default 1.1)");
+  design_spring->add_flag("--rate", spring_opts.rate, "also choose spring.stiffness_N_per_m (least peak contact force)");
+  CLI::App* design_flywheel = design->add_subcommand("flywheel", "extra camshaft inertia for a coefficient of speed fluctuation");
+  add_case_options(design_flywheel, flywheel_opts.common);
+  design_flywheel->add_option("--fluctuation", flywheel_opts.fluctuation, "C = (w_max - w_min) / w, in (0, 1)")->required();
   CLI::App* keys = app.add_subcommand("keys", "list every case key with its range, unit and thesis symbol");
   CLI::App* validate = app.add_subcommand("validate", "reproduce the thesis's tables and closed forms");
   validate->add_option("--suite", validate_opts.suites, "run only this suite (repeatable)");
@@ -139,6 +169,9 @@ int main(int argc, char** argv) {
     if (*sweep) return coscad::cli::run_sweep_command(sw_opts);
     if (*profile) return coscad::cli::run_profile(pr_opts);
     if (*plot) return coscad::cli::run_plot(plot_opts);
+    if (*sensitivity) return coscad::cli::run_sensitivity_command(sens_opts);
+    if (*design_spring) return coscad::cli::run_design_spring(spring_opts);
+    if (*design_flywheel) return coscad::cli::run_design_flywheel(flywheel_opts);
   } catch (const coscad::InputError& e) {
     std::cerr << "coscad: error: " << e.what() << '\n';
     return 2;
