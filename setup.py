@@ -94,6 +94,7 @@ class BuildPackage(build_py):
         copy_tree(ROOT / "data", package / "data")
         (package / "data" / "reports").mkdir(exist_ok=True)
         shutil.copy2(ROOT / "reports" / "make_figures.py", package / "data" / "reports" / "make_figures.py")
+        shutil.copy2(ROOT / "reports" / "tornado_charts.py", package / "data" / "reports" / "tornado_charts.py")
 
 
 class CMakeModule(build_ext):

@@ -48,7 +48,7 @@ endforeach()
 
 install(FILES ${PROJECT_SOURCE_DIR}/coscad/coscad.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/coscad COMPONENT dev)  # the umbrella header
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/coscad COMPONENT cli)
-install(FILES ${PROJECT_SOURCE_DIR}/reports/make_figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/coscad/reports
+install(FILES ${PROJECT_SOURCE_DIR}/reports/make_figures.py ${PROJECT_SOURCE_DIR}/reports/tornado_charts.py DESTINATION ${CMAKE_INSTALL_DATADIR}/coscad/reports
   COMPONENT cli)
 
 set(COSCAD_PACKAGE_WITH_MPI ${COSCAD_WITH_MPI})

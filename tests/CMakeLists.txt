@@ -129,6 +129,13 @@ add_test(NAME report_browser COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_browser
   -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.cmake)
+add_test(NAME sensitivity_browser COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sensitivity_browser
+  -DSOURCE=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity_browser.cmake)
+add_test(NAME cli_sensitivity COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sensitivity
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_sensitivity.cmake)
 coscad_add_test(test_lift_table test_lift_table.cc)
 coscad_add_test(test_table_inputs test_table_inputs.cc)
 add_test(NAME cli_keys_readme COMMAND ${CMAKE_COMMAND}

@@ -1,0 +1,35 @@
+# coscad sensitivity and coscad design as a user meets them: bad input stops
+# with exit 2 and the house's message (input, expected, received); the JSON
+# of a good run has what the README promises.
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+function(expect_refusal text)
+  execute_process(COMMAND "${COSCAD}" ${ARGN} RESULT_VARIABLE rc OUTPUT_QUIET ERROR_VARIABLE err)
+  if(NOT rc EQUAL 2 OR NOT err MATCHES "${text}")
+    message(FATAL_ERROR "coscad ${ARGN}: exit ${rc}, '${err}', expected exit 2 and '${text}'")
+  endif()
+endfunction()
+expect_refusal("--keys: expected a case key of `coscad keys` \\(a number\\), got 'follower.mas_kg'"
+  sensitivity --keys follower.mas_kg)
+expect_refusal("--keys program.motion: expected a numeric case key" sensitivity --keys program.motion)
+file(WRITE "${WORK}/bad.csv" "key,low,high\nfollower.friction_coefficient,0.05,3\n")
+expect_refusal("bad.csv:2: follower.friction_coefficient: expected a number in \\[0, 2\\]" sensitivity --ranges "${WORK}/bad.csv")
+file(WRITE "${WORK}/short.csv" "follower.mass_kg,0.3\n")
+expect_refusal("short.csv:1: expected three cells: key,low,high, got 'follower.mass_kg,0.3'" sensitivity --ranges "${WORK}/short.csv")
+file(WRITE "${WORK}/unknown.csv" "lift_error.size_tol_m,0,1e-5\n")
+expect_refusal("unknown.csv:1: expected a case key of `coscad keys`, got 'lift_error.size_tol_m'" sensitivity --ranges "${WORK}/unknown.csv")
+expect_refusal("--ranges: expected a readable ranges file" sensitivity --ranges "${WORK}/none.csv")
+expect_refusal("--target-rpm: expected a speed in \\(0, 100000\\] rpm, got -5" design spring --target-rpm -5)
+expect_refusal("--fluctuation: expected a coefficient of speed fluctuation" design flywheel --fluctuation 2)
+
+execute_process(COMMAND "${COSCAD}" sensitivity --keys follower.mass_kg --criteria contact_force_N.rise_max --json -
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "sensitivity --json - failed")
+endif()
+string(JSON method GET "${out}" solver method)
+string(JSON key GET "${out}" criteria contact_force_N.rise_max keys 0 key)
+string(JSON e GET "${out}" criteria contact_force_N.rise_max keys 0 elasticity)
+if(NOT method STREQUAL "rk45" OR NOT key STREQUAL "follower.mass_kg" OR NOT e GREATER 0.3 OR NOT e LESS 0.5)
+  message(FATAL_ERROR "sensitivity JSON: ${out}")
+endif()
