@@ -52,6 +52,7 @@
 #include "engine/process_memory.h"
 #include "engine/resources.h"
 #include "engine/run.h"
+#include "engine/sensitivity.h"
 #include "engine/sweep.h"
 #include "engine/trace_csv.h"
 #include "reference/cam_geometry.h"
@@ -467,6 +468,25 @@ py::object jump_speed(const std::string& path, const py::object& object, const s
   return to_python(j);
 }
 
+py::object sensitivity(const std::string& path, const py::object& object, const std::vector<std::string>& sets,
+                       const std::vector<std::string>& keys, const std::vector<std::string>& criteria, bool jump_speed,
+                       double step, double jump_step, bool keep_solver, unsigned threads, const py::object& progress) {
+  const json given = case_object(object);
+  Runner runner(progress);
+  coscad::SensitivityOptions o;
+  o.keys = keys;
+  o.criteria = criteria;
+  o.jump_speed = jump_speed;
+  o.relative_step = step;
+  o.jump_relative_step = jump_step;
+  o.keep_solver = keep_solver;
+  o.threads = threads;
+  o.progress = runner.progress_hook();
+  json j;
+  runner.run([&] { j = coscad::sensitivity_to_json(coscad::local_sensitivity(coscad::case_from_inputs(path, given, sets), o)); });
+  return to_python(j);
+}
+
 // The table specs run_table_suites will run (for progress's total).
 std::size_t tables_selected(const std::string& dir, const std::vector<std::string>& suites) {
   const std::filesystem::path specs = std::filesystem::path(dir) / "validation";
@@ -684,6 +704,7 @@ PYBIND11_MODULE(_coscad, m) {
   m.def("montecarlo", &montecarlo);
   m.def("sweep", &sweep);
   m.def("jump_speed", &jump_speed);
+  m.def("sensitivity", &sensitivity);
   m.def("validate", &validate);
   m.def("profile", &profile);
   m.def("lift_error", &lift_error);

@@ -20,8 +20,8 @@ within a few tens of milliseconds, and an exception raised by a
 module sets the CLI's memory policy for the process (glibc keeps freed
 memory for the next run instead of returning it to the kernel).
 
-Functions: simulate, theory, montecarlo, sweep, jump_speed, validate,
-profile, lift_error, study, compare, plot, keys, data_dir.
+Functions: simulate, theory, montecarlo, sweep, jump_speed, sensitivity,
+validate, profile, lift_error, study, compare, plot, keys, data_dir.
 """
 
 import csv as _csv
@@ -42,7 +42,7 @@ from ._coscad import InputError, SolverError
 
 __version__ = _coscad.__version__
 __all__ = ["InputError", "SolverError", "Simulation", "MonteCarlo", "simulate", "theory", "montecarlo",
-           "sweep", "jump_speed", "validate", "profile", "lift_error", "study", "compare", "plot", "keys",
+           "sweep", "jump_speed", "sensitivity", "validate", "profile", "lift_error", "study", "compare", "plot", "keys",
            "data_dir"]
 
 
@@ -429,6 +429,68 @@ def jump_speed(case=None, sets=None, resolution_rpm=1.0, progress=None):
         Ctrl-C during the search.
     """
     return _coscad.jump_speed(*_inputs(case, sets), _number("resolution_rpm", resolution_rpm), _progress(progress))
+
+
+def _names(what, names):
+    """A list of names (keys or criteria): None, a str "A,B" or a sequence of str."""
+    if names is None:
+        return []
+    if isinstance(names, str):
+        names = names.split(",")
+    if not isinstance(names, (list, tuple)) or not all(isinstance(n, str) and n for n in names):
+        raise _input_error(what, "a list of names (str)", repr(names))
+    return list(names)
+
+
+def sensitivity(case=None, sets=None, keys=None, criteria=None, jump_speed=False, step=1e-3, jump_step=1e-2,
+                keep_solver=False, threads=None, progress=None):
+    """Derivatives and elasticities of the criteria: ``coscad sensitivity --json``.
+
+    Parameters
+    ----------
+    case : str, os.PathLike, dict or None
+        The case.
+    sets : dict or None
+        Dotted case keys to values, applied after ``case``.
+    keys : list of str, str "K1,K2" or None
+        Numeric case keys; None: every physical key with a nonzero value.
+    criteria : list of str, str or None
+        Criteria by dotted name (``"contact_force_N.rise_max"``,
+        ``"jump_onset_rpm"``); None: every numeric criterion.
+    jump_speed : bool
+        Include the jump onset (``jump_onset_rpm``).
+    step, jump_step : float
+        Relative steps h / x of the larger step, in (0, 0.1].
+    keep_solver : bool
+        Run on the case's solver instead of rk45 at rtol 1e-10.
+    threads : int or None
+        Worker threads; None or 0 for every core.
+    progress : callable or None
+        ``progress(done, total)``: perturbed runs (and onset searches)
+        finished, on the calling thread with the GIL held.
+
+    Returns
+    -------
+    dict
+        ``solver``, ``keys`` (key, value, step), ``criteria`` (per name its
+        ``value`` and ``keys``: derivative, error, elasticity, ..., sorted
+        by |elasticity|), ``skipped`` and, with the jump onset,
+        ``jump_onset_rpm``.
+
+    Raises
+    ------
+    InputError
+        An unknown or non-numeric key, a key whose value is 0, an unknown
+        criterion, a bad step, case, threads or progress.
+    SolverError
+        An integration failed.
+    KeyboardInterrupt
+        Ctrl-C during the study.
+    """
+    threads = _count("threads", 0 if threads is None else threads, 0)
+    return _coscad.sensitivity(*_inputs(case, sets), _names("keys", keys), _names("criteria", criteria),
+                               bool(jump_speed), _number("step", step), _number("jump_step", jump_step),
+                               bool(keep_solver), threads, _progress(progress))
 
 
 def validate(suites=None, data=None, progress=None):

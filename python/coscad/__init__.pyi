@@ -8,7 +8,7 @@ import numpy.typing
 
 __version__: str
 __all__ = ["InputError", "SolverError", "Simulation", "MonteCarlo", "simulate", "theory", "montecarlo",
-           "sweep", "jump_speed", "validate", "profile", "lift_error", "study", "compare", "plot", "keys",
+           "sweep", "jump_speed", "sensitivity", "validate", "profile", "lift_error", "study", "compare", "plot", "keys",
            "data_dir"]
 
 _PathLike = Union[str, os.PathLike[str]]
@@ -57,6 +57,10 @@ def sweep(key: str, values: Union[Sequence[_SetValue], numpy.typing.NDArray[Any]
           progress: _Progress = None) -> dict[str, Any]: ...
 def jump_speed(case: _Case = None, sets: _Sets = None, resolution_rpm: _Number = 1.0,
                progress: _Progress = None) -> dict[str, Any]: ...
+def sensitivity(case: _Case = None, sets: _Sets = None, keys: Union[str, Sequence[str], None] = None,
+                criteria: Union[str, Sequence[str], None] = None, jump_speed: bool = False, step: _Number = 1e-3,
+                jump_step: _Number = 1e-2, keep_solver: bool = False, threads: Optional[_Count] = None,
+                progress: _Progress = None) -> dict[str, Any]: ...
 def validate(suites: Union[str, Sequence[str], None] = None, data: Optional[_PathLike] = None,
              progress: _Progress = None) -> dict[str, Any]: ...
 def profile(case: _Case = None, sets: _Sets = None, csv: Optional[_PathLike] = None, svg: Optional[_PathLike] = None,
