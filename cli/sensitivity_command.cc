@@ -55,6 +55,7 @@ int run_sensitivity_command(const SensitivityCliOptions& o) {
     mo.seed = o.seed;
     mo.threads = o.threads;
     if (!o.keys.empty()) throw_input_error("--keys", "no --keys with --ranges (the ranges file names the keys)", o.keys);
+    if (o.jump_speed) throw_input_error("--jump-speed", "no --jump-speed with --ranges (local sensitivity only)", "both");
     const MorrisResult r = morris_screening(c, mo);
     const nlohmann::json j = morris_to_json(r);
     write_json(o.common, j);

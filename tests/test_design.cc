@@ -54,6 +54,23 @@ TEST_CASE("design spring: the least preload for an onset at 1.1 x 2000 rpm", "[d
   CHECK(d.contact_stress_max_Pa == r.criteria.contact_stress_max_Pa->value);
 }
 
+TEST_CASE("design spring with the rate: a softer peak force, the same margin", "[design]") {
+  // Among rates in [K/4, 4K] (K the basic data's, so the fixed-rate design
+  // is one of the candidates' neighbours), the one with the least peak
+  // contact force at the target speed, each with its least preload.
+  SpringDesignOptions o;
+  o.target_rpm = 2000.0;
+  o.margin = 1.1;
+  const SpringDesign fixed = design_spring(Case{}, o);
+  o.rate = true;
+  const SpringDesign both = design_spring(Case{}, o);
+  CHECK(both.stiffness_N_per_m >= Case{}.model.spring.stiffness_N_per_m / 4.0);
+  CHECK(both.stiffness_N_per_m <= Case{}.model.spring.stiffness_N_per_m * 4.0);
+  CHECK(both.contact_force_max_N <= fixed.contact_force_max_N);
+  REQUIRE(both.onset.found);
+  CHECK(both.onset.onset_rpm >= 2200.0);
+}
+
 TEST_CASE("design spring refuses a bad target or margin", "[design][input]") {
   auto run = [](double rpm, double margin) {
     return message_of([&] {
