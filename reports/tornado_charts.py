@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Tornado charts of a sensitivity study (coscad sensitivity --plot DIR).
 
 Usage: tornado_charts.py DIR
