@@ -45,6 +45,8 @@ coscad_add_test(test_setup test_setup.cc)
 coscad_add_test(test_table_segments test_table_segments.cc)
 coscad_add_test(test_table_rounding test_table_rounding.cc)
 coscad_add_test(test_designer_numbers test_designer_numbers.cc)
+coscad_add_test(test_sensitivity test_sensitivity.cc)
+coscad_add_test(test_design test_design.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.
@@ -157,6 +159,13 @@ add_test(NAME report_browser COMMAND ${CMAKE_COMMAND}
   -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/report_browser
   -DSOURCE=${PROJECT_SOURCE_DIR}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/report_browser.cmake)
+add_test(NAME sensitivity_browser COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/sensitivity_browser
+  -DSOURCE=${PROJECT_SOURCE_DIR}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity_browser.cmake)
+add_test(NAME cli_sensitivity COMMAND ${CMAKE_COMMAND}
+  -DCOSCAD=$<TARGET_FILE:coscad> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_sensitivity
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_sensitivity.cmake)
 coscad_add_test(test_lift_table test_lift_table.cc)
 coscad_add_test(test_table_inputs test_table_inputs.cc)
 add_test(NAME cli_keys_readme COMMAND ${CMAKE_COMMAND}
