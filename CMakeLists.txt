@@ -74,6 +74,7 @@ add_library(coscad_reference
   reference/lift_table.cc
   reference/table_breaks.cc
   reference/lift_error.cc
+  reference/inspection_like_error.cc
   reference/rigid_kinematics.cc
 )
 # Installed headers keep their folder: #include "engine/run.h" from
@@ -134,6 +135,8 @@ add_library(coscad_validation
   validation/check.cc
   validation/table_suite.cc
   validation/joint_suite.cc
+  validation/inspection_estimate.cc
+  validation/inspection_family.cc
   validation/studies.cc
   validation/benchmark_compare.cc
   validation/precision_study.cc

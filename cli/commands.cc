@@ -233,8 +233,8 @@ int run_montecarlo_command(const MonteCarloCliOptions& o) {
 
 int run_lift_error(const LiftErrorCliOptions& o) {
   const Case base = load_case(o.common);
-  if (base.lift_error.mode != LiftErrorMode::simulated && base.lift_error.mode != LiftErrorMode::inspection_sampled) {
-    throw_input_error("lift_error.mode", "simulated or inspection_sampled for lift-error",
+  if (!is_random(base.lift_error.mode)) {
+    throw_input_error("lift_error.mode", "simulated, inspection_sampled or inspection_like for lift-error",
                       "'" + to_string(base.lift_error.mode) + "'");
   }
   const Setup setup = resolve(base);

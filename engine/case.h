@@ -8,6 +8,7 @@
 
 #include <optional>
 
+#include "reference/inspection_like_error.h"
 #include "reference/lift_error.h"
 #include "reference/parameters.h"
 #include "solvers/cvode_method.h"
@@ -18,7 +19,7 @@ namespace coscad {
 // parsed and printed only by the key registry (engine/case_keys.h:
 // parse_solver_method, to_string, ...).
 enum class SolverMethod { rk4, rk45, dop853, cvode };
-enum class LiftErrorMode { none, simulated, inspection, inspection_sampled };
+enum class LiftErrorMode { none, simulated, inspection, inspection_sampled, inspection_like };
 enum class Analysis { dynamic, kinematic };
 
 struct SolverSettings {
@@ -47,7 +48,19 @@ struct LiftErrorCase {
   // the case's own. The comparison studies fix one so that every motion
   // sees the same realisation, as the thesis does.
   std::string reference_motion = "program";
+  // inspection_like (docs/model.md section 9.6): a stationary Gaussian
+  // process at 1 degree; the defaults are the estimates from the thesis's
+  // Table 6.12 (validation/inspection_estimate.h).
+  double amplitude_m = 0.9007e-6;
+  double correlation_deg = 1.548;
+  ErrorCorrelation correlation = ErrorCorrelation::squared_exponential;
 };
+
+// A mode that draws a new error for every lift_error.seed (montecarlo,
+// lift-error).
+inline bool is_random(LiftErrorMode m) {
+  return m == LiftErrorMode::simulated || m == LiftErrorMode::inspection_sampled || m == LiftErrorMode::inspection_like;
+}
 
 // The files a case names (the path-valued keys, engine/case_keys.h:
 // is_path_key), as given: resolve() reads them (engine/setup.h); the model

@@ -301,6 +301,12 @@ const std::vector<KeyDef>& registry() {
       d.get = [](const Case& c) -> CaseValue { return c.lift_error.reference_motion; };
       k.push_back(d);
     }
+    k.push_back(number("lift_error.amplitude_m", "m", positive(0.001), "A, inspection_like SD (section 9.6)",
+                       [](Case& c) -> double& { return c.lift_error.amplitude_m; }));
+    k.push_back(number("lift_error.correlation_deg", "deg", positive(180.0), "l, inspection_like correlation length",
+                       [](Case& c) -> double& { return c.lift_error.correlation_deg; }));
+    k.push_back(choice<ErrorCorrelation>("lift_error.correlation", error_correlation_names(), "rho, inspection_like",
+                                         [](Case& c) -> ErrorCorrelation& { return c.lift_error.correlation; }));
     k.push_back(choice<SolverMethod>("solver.method", solver_method_names(), "",
                                      [](Case& c) -> SolverMethod& { return c.solver.method; }));
     k.push_back(number("solver.step_deg", "deg", positive(10.0), "RK4 step",

@@ -60,7 +60,13 @@ inline const NameTable<LiftErrorMode>& lift_error_mode_names() {
   static const NameTable<LiftErrorMode> t = {{LiftErrorMode::none, "none"},
                                              {LiftErrorMode::simulated, "simulated"},
                                              {LiftErrorMode::inspection, "inspection"},
-                                             {LiftErrorMode::inspection_sampled, "inspection_sampled"}};
+                                             {LiftErrorMode::inspection_sampled, "inspection_sampled"},
+                                             {LiftErrorMode::inspection_like, "inspection_like"}};
+  return t;
+}
+inline const NameTable<ErrorCorrelation>& error_correlation_names() {
+  static const NameTable<ErrorCorrelation> t = {{ErrorCorrelation::exponential, "exponential"},
+                                                {ErrorCorrelation::squared_exponential, "squared_exponential"}};
   return t;
 }
 inline const NameTable<TableSpline>& table_spline_names() {

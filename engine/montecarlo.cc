@@ -52,8 +52,8 @@ constexpr const char* kRefusedName = "refused";
 
 std::vector<CriteriaSample> montecarlo_samples(const Case& base, const MonteCarloOptions& o,
                                                std::vector<std::string>* refused) {
-  if (base.lift_error.mode != LiftErrorMode::simulated && base.lift_error.mode != LiftErrorMode::inspection_sampled) {
-    throw_input_error("lift_error.mode", "simulated or inspection_sampled for montecarlo (random realisations)",
+  if (!is_random(base.lift_error.mode)) {
+    throw_input_error("lift_error.mode", "simulated, inspection_sampled or inspection_like for montecarlo (random realisations)",
                       "'" + to_string(base.lift_error.mode) + "'");
   }
   if (o.samples < 1) throw_input_error("--samples", "a number of realisations >= 1", std::to_string(o.samples));

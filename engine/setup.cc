@@ -89,6 +89,11 @@ Excitation build_excitation(const Setup& s) {
     const DiscreteLiftError knots =
         simulate_lift_error(*s.error_shape, make_cam_geometry(s.resolved.model.cam), e.spec);
     m = simulated_machined_lift(s.program, s.error_shape, knots, sm);
+  } else if (e.mode == LiftErrorMode::inspection_like) {
+    InspectionLikeSpec like;
+    like.amplitude_m = e.amplitude_m, like.correlation_deg = e.correlation_deg, like.correlation = e.correlation;
+    like.seed = e.spec.seed, like.generator = e.spec.generator;
+    m = inspection_machined_lift(s.program, inspection_like_lift_error(like), sm);
   } else {
     const InspectionTable& table = *s.inspection;
     DiscreteLiftError knots;
@@ -196,8 +201,7 @@ Setup resolve(const Case& c) {
 Setup with_lift_error_seed(const Setup& base, std::uint64_t seed) {
   Setup s = base;
   s.resolved.lift_error.spec.seed = seed;
-  if (base.resolved.lift_error.mode == LiftErrorMode::simulated ||
-      base.resolved.lift_error.mode == LiftErrorMode::inspection_sampled) {
+  if (is_random(base.resolved.lift_error.mode)) {
     build_realisation(s, base.system->parameters());
   }
   return s;

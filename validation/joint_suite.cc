@@ -13,6 +13,7 @@
 #include "engine/json_results.h"
 #include "engine/montecarlo.h"
 #include "reference/input_error.h"
+#include "validation/inspection_family.h"
 #include "validation/table_spec.h"
 #include "validation/toml_strings.h"
 
@@ -283,7 +284,11 @@ std::vector<JointFamilyResult> run_joint_suite(const std::string& data_dir, std:
     return natural_less(a.filename().string(), b.filename().string());
   });
   std::vector<JointFamilyResult> out;
-  for (const auto& file : files) out.push_back(run_family(read_family(file), validation_dir, samples, progress));
+  for (const auto& file : files) {
+    out.push_back(is_inspection_family(file)
+                      ? run_inspection_family(read_inspection_family(file), validation_dir, samples, progress)
+                      : run_family(read_family(file), validation_dir, samples, progress));
+  }
   return out;
 }
 
