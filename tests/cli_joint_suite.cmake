@@ -1,7 +1,10 @@
 # coscad validate --suite joint: one consistency line per family with its
 # percentile, the usual closing line, and the families in the JSON. Run with
 # a few realisations (SAMPLES) in the default suite, with the families' own
-# 200 in the test labelled long.
+# 200 in the test labelled long. J.inspection needs its 200: at a few
+# realisations the thesis's ratings (Table 6.14) are far from every one
+# (docs/model.md section 9.6), so there its line is required with a
+# percentile, passed or not, and the closing line may count it failed.
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 set(args validate --suite joint --json "${WORK}/joint.json" --no-timing)
@@ -9,8 +12,17 @@ if(SAMPLES)
   list(APPEND args --samples ${SAMPLES})
 endif()
 execute_process(COMMAND "${COSCAD}" ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
+if(NOT rc EQUAL 0 AND NOT (SAMPLES AND rc EQUAL 1 AND out MATCHES "\n3 passed, 1 failed\n"
+                            AND out MATCHES "\nfail +J\\.inspection\\.consistency "))
   message(FATAL_ERROR "validate --suite joint failed (${rc}):\n${out}\n${err}")
+endif()
+set(verdict pass)
+if(SAMPLES)
+  set(verdict "(pass|fail)")
+endif()
+string(REGEX MATCH "\n${verdict} +J\\.inspection\\.consistency [^\n]* at p[0-9.]+ of the leave-one-out distances[^\n]*; A = [^\n]*, l = [^\n]* deg \\(95 %: " line "${out}")
+if(NOT line)
+  message(FATAL_ERROR "no J.inspection consistency line with a percentile and the estimates:\n${out}")
 endif()
 foreach(family J.basic J.basic_speed J.one_degree)
   string(REGEX MATCH "\npass +${family}\\.consistency [^\n]* at p[0-9.]+ of the leave-one-out distances" line "${out}")
@@ -18,14 +30,14 @@ foreach(family J.basic J.basic_speed J.one_degree)
     message(FATAL_ERROR "no passing consistency line with a percentile for ${family}:\n${out}")
   endif()
 endforeach()
-if(NOT out MATCHES "\n3 passed, 0 failed\n")
-  message(FATAL_ERROR "expected the closing line '3 passed, 0 failed':\n${out}")
+if(NOT out MATCHES "\n4 passed, 0 failed\n" AND NOT (SAMPLES AND out MATCHES "\n3 passed, 1 failed\n"))
+  message(FATAL_ERROR "expected the closing line '4 passed, 0 failed':\n${out}")
 endif()
 file(READ "${WORK}/joint.json" json)
 string(JSON families LENGTH "${json}" joint)
 string(JSON samples GET "${json}" joint 0 samples)
-if(NOT families EQUAL 3)
-  message(FATAL_ERROR "expected 3 families in the JSON, got ${families}")
+if(NOT families EQUAL 4)
+  message(FATAL_ERROR "expected 4 families in the JSON, got ${families}")
 endif()
 if(SAMPLES AND NOT samples EQUAL SAMPLES)
   message(FATAL_ERROR "--samples ${SAMPLES} ran ${samples} realisations")
