@@ -537,9 +537,8 @@ std::string lift_error(const std::string& path, const py::object& object, const 
   std::string out;
   Runner().run([&] {
     const coscad::Case base = coscad::case_from_inputs(path, given, sets);
-    if (base.lift_error.mode != coscad::LiftErrorMode::simulated &&
-        base.lift_error.mode != coscad::LiftErrorMode::inspection_sampled) {
-      coscad::throw_input_error("lift_error.mode", "simulated or inspection_sampled for lift-error",
+    if (!coscad::is_random(base.lift_error.mode)) {
+      coscad::throw_input_error("lift_error.mode", "simulated, inspection_sampled or inspection_like for lift-error",
                                 "'" + coscad::to_string(base.lift_error.mode) + "'");
     }
     const coscad::Setup setup = coscad::resolve(base);

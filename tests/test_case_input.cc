@@ -60,7 +60,7 @@ const std::vector<BadSet> kBadAssignments = {
      "--set: lift_error.size_tolerance_m: expected a number in [0, 0.01] m, got -1e-05"},
     {"lift_error.waviness_sd_m=0", "--set: lift_error.waviness_sd_m: expected a number in (0, 0.001] m, got 0"},
     {"lift_error.mode=measured",
-     "--set: lift_error.mode: expected one of none simulated inspection inspection_sampled, got 'measured'"},
+     "--set: lift_error.mode: expected one of none simulated inspection inspection_sampled inspection_like, got 'measured'"},
     {"lift_error.seed=1.5", "--set: lift_error.seed: expected an integer in [0, 9007199254740992], got 1.5"},
     {"analysis=static", "--set: analysis: expected one of dynamic kinematic, got 'static'"},
     {"solver.step_deg=0", "--set: solver.step_deg: expected a number in (0, 10] deg, got 0"},

@@ -303,7 +303,7 @@ def montecarlo(case=None, sets=None, samples=200, seed=1, threads=None, progress
     Parameters
     ----------
     case : str, os.PathLike, dict or None
-        The case (its lift_error.mode simulated or inspection_sampled).
+        The case (its lift_error.mode simulated, inspection_sampled or inspection_like).
     sets : dict or None
         Dotted case keys to values, applied after ``case``.
     samples : int
@@ -507,7 +507,7 @@ def lift_error(case=None, sets=None, csv=None, realisations=1):
     Parameters
     ----------
     case : str, os.PathLike, dict or None
-        The case (its lift_error.mode simulated or inspection_sampled).
+        The case (its lift_error.mode simulated, inspection_sampled or inspection_like).
     sets : dict or None
         Dotted case keys to values, applied after ``case``.
     csv : str, os.PathLike or None
