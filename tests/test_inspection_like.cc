@@ -12,7 +12,12 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "engine/case_keys.h"
+#include "engine/lift_error_csv.h"
+#include "engine/run.h"
+#include "engine/setup.h"
 #include "input_error_message.h"
+#include "reference/criteria.h"
 #include "reference/inspection_like_error.h"
 #include "validation/inspection_estimate.h"
 #include "validation/inspection_family.h"
@@ -132,4 +137,38 @@ TEST_CASE("the stored estimate is the one the thesis's Table 6.12 gives", "[insp
   CHECK_FALSE(e.amplitude_m.high_at_edge);
   CHECK_FALSE(e.correlation_deg.low_at_edge);
   CHECK_FALSE(e.correlation_deg.high_at_edge);
+}
+
+TEST_CASE("an inspection-like run is the inspection run of its own lift-error table", "[inspection_like]") {
+  // Two paths to the same machined cam: mode inspection_like, and the table
+  // `coscad lift-error` writes of it (17 digits) read back as mode
+  // inspection; SM = 0 interpolates, so the knots' delta y does not enter.
+  Case c;
+  apply_assignment(c, "speed_rpm=1200");
+  apply_assignment(c, "lift_error.mode=inspection_like");
+  apply_assignment(c, "lift_error.seed=5");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() / "coscad_test_inspection_like.csv";
+  {
+    std::FILE* f = std::fopen(file.string().c_str(), "w");
+    REQUIRE(f);
+    const std::string text = lift_error_csv(c, lift_error_realisations(resolve(c), 1));
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  }
+  Case read = c;
+  apply_assignment(read, "lift_error.mode=inspection");
+  apply_assignment(read, "lift_error.file=" + file.string());
+  const Criteria a = simulate_case(c).criteria, b = simulate_case(read).criteria;
+  // Errors printed to 17 digits are the doubles themselves; the angles,
+  // read in degrees, become radians by another rounding than 2 pi k / n,
+  // a few ulps that the run carries to about 1e-11 relative.
+  constexpr double kRtol = 1e-9;
+  REQUIRE(a.max_rate_of_deviation_mm_per_deg);
+  REQUIRE(b.max_rate_of_deviation_mm_per_deg);
+  REQUIRE(a.contact_force_rise_max_N);
+  REQUIRE(b.contact_force_rise_max_N);
+  CHECK(a.rms_deviation_m_per_s2 == Approx(b.rms_deviation_m_per_s2).epsilon(kRtol));
+  CHECK(*a.max_rate_of_deviation_mm_per_deg == Approx(*b.max_rate_of_deviation_mm_per_deg).epsilon(kRtol));
+  CHECK(*a.contact_force_rise_max_N == Approx(*b.contact_force_rise_max_N).epsilon(kRtol));
+  std::filesystem::remove(file);
 }
