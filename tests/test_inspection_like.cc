@@ -92,7 +92,7 @@ TEST_CASE("the inspection-like error is periodic, reproducible and refuses bad p
   CHECK(test::message_of([&] { inspection_like_lift_error(bad); }).find("divides 360") != std::string::npos);
 }
 
-TEST_CASE("the estimate recovers known parameters from synthetic tables drawn at them", "[inspection_like][estimate]") {
+TEST_CASE("the estimate recovers known parameters from synthetic tables and the stored one is the thesis's", "[inspection_like][estimate]") {
   // Truth: an interior grid point; five synthetic "thesis" tables, each one
   // realisation at the truth from seeds the grid does not use. A 95 %
   // interval may miss once in twenty: all five inside is what these fixed
@@ -115,9 +115,9 @@ TEST_CASE("the estimate recovers known parameters from synthetic tables drawn at
     CHECK_FALSE((e.correlation_deg.low_at_edge && e.correlation_deg.high_at_edge));
   }
   CHECK(inside >= static_cast<int>(kTables) - 1);
-}
 
-TEST_CASE("the stored estimate is the one the thesis's Table 6.12 gives", "[inspection_like][estimate]") {
+  // The same grid (one simulation serves both: about 20 s of CPU) gives
+  // the estimate the family stores.
   const InspectionEstimate e = estimate_parameters(grid(), thesis_acceleration_table(COSCAD_DATA_DIR));
   std::printf("thesis: A = %s, l = %s\n", format_interval(e.amplitude_m, "m").c_str(),
               format_interval(e.correlation_deg, "deg").c_str());
