@@ -80,6 +80,16 @@ int print_and_report(const std::vector<TableResult>& tables, const std::vector<J
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // How long each table took (its own work: runs an earlier table made are
+  // shared), after the rows; left out with --no-timing
+  // so that runs compare byte for byte.
+  const bool timed = timing && std::any_of(tables.begin(), tables.end(), [](const TableResult& t) { return t.seconds >= 0.0; });
+  if (timed) {
+    fmt::print(rows, "\nTime per table [s] (wall time of the table's own work; total {:.2f} s)\n", wall);
+    for (const TableResult& t : tables) {
+      if (t.seconds >= 0.0) fmt::print(rows, "  {:<12} {:8.2f}\n", t.id, t.seconds);
+    }
+  }
   if (!json.empty()) {
     nlohmann::json j{{"checks", checks_to_json(all)},
                      {"passed", passed},
@@ -87,11 +97,29 @@ int print_and_report(const std::vector<TableResult>& tables, const std::vector<J
                      {"explained", explained}};
     if (!joint.empty()) j["joint"] = joint_to_json(joint);
     if (extra_json.is_object()) j.update(extra_json);
-    if (timing) j["wall_time_s"] = wall;
+    if (timing) {
+      j["wall_time_s"] = wall;
+      nlohmann::json per_table = nlohmann::json::object();
+      for (const TableResult& t : tables) {
+        if (t.seconds >= 0.0) per_table[t.id] = t.seconds;
+      }
+      if (!per_table.empty()) j["table_seconds"] = per_table;
+    }
     write_output(json, j.dump(2) + "\n");
   }
   if (!report_dir.empty()) {
     meta.wall_time_s = timing ? wall : -1.0;
+    if (timed) {
+      ReportTable per_table{"Time per table",
+                            "Wall time of each table's own work in seconds; runs that several tables read are "
+                            "made once, by the first table that needs them, and shared.",
+                            {"table", "seconds"},
+                            {}};
+      for (const TableResult& t : tables) {
+        if (t.seconds >= 0.0) per_table.rows.push_back({t.id, fmt::format("{:.2f}", t.seconds)});
+      }
+      meta.intro_tables.push_back(std::move(per_table));
+    }
     write_report(report_dir, tables, meta, joint);
     fmt::print(rows, "\nreport written to {}/report.html and {}/report.md\n", report_dir, report_dir);
   }
@@ -137,7 +165,7 @@ int run_validate(const ValidateOptions& o) {
   if (joint_suite) {
     joint = run_joint_suite(data, o.samples, progress);
     for (const JointFamilyResult& f : joint) {
-      tables.push_back(TableResult{f.id, f.title, "joint", f.spec_file, {f.check}});
+      tables.push_back(TableResult{f.id, f.title, "joint", f.spec_file, {f.check}, f.seconds});
     }
   }
   ReportMetadata meta{COSCAD_VERSION, 0.0, "coscad validation report", git_commit(), kRunNotes, {}, {}, {}};

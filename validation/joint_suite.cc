@@ -1,6 +1,7 @@
 #include "validation/joint_suite.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -283,7 +284,11 @@ std::vector<JointFamilyResult> run_joint_suite(const std::string& data_dir, std:
     return natural_less(a.filename().string(), b.filename().string());
   });
   std::vector<JointFamilyResult> out;
-  for (const auto& file : files) out.push_back(run_family(read_family(file), validation_dir, samples, progress));
+  for (const auto& file : files) {
+    const auto start = std::chrono::steady_clock::now();
+    out.push_back(run_family(read_family(file), validation_dir, samples, progress));
+    out.back().seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   return out;
 }
 

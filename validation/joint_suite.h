@@ -70,6 +70,7 @@ struct JointFamilyResult {
   std::size_t within_10_percent = 0;
   CheckResult check;  // the consistency line (passed when percentile < 95)
   std::vector<JointFigureRequest> figures;
+  double seconds = -1.0;  // wall time of the family's runs and tests
 };
 
 // Capped relative deviation min(|x - ref| / |ref|, 1), signed as x - ref;

@@ -4,11 +4,10 @@
 #include "validation/liftoff_study.h"
 #include "validation/manufactured_solution.h"
 #include "validation/precision_study.h"
+#include "validation/run_cache.h"
 #include "validation/table_rounding_study.h"
 
 #include <algorithm>
-#include <map>
-#include <mutex>
 #include <array>
 #include <cmath>
 #include <numbers>
@@ -155,12 +154,12 @@ nlohmann::json step_table_study(const Case& c) {
     const Case m = with(c, {"program.motion=" + std::string(motion)});
     // Each run reports on its own integration grid, as the thesis's did.
     const Criteria ref_c =
-        simulate_case(with(m, {"solver.step_deg=0.025", "solver.output_step_deg=0.025"})).criteria;
+        shared_simulation(with(m, {"solver.step_deg=0.025", "solver.output_step_deg=0.025"})).criteria;
     const std::vector<double> ref = headline(ref_c);
     nlohmann::json row;
     for (double h : {0.2, 0.1, 0.05}) {
-      const Criteria c_h = simulate_case(with(m, {"solver.step_deg=" + format_number(h),
-                                                  "solver.output_step_deg=" + format_number(h)}))
+      const Criteria c_h = shared_simulation(with(m, {"solver.step_deg=" + format_number(h),
+                                                      "solver.output_step_deg=" + format_number(h)}))
                                .criteria;
       const std::vector<double> v = headline(c_h);
       double worst = 0.0;
@@ -235,20 +234,37 @@ nlohmann::json jump_speed_study(const Case& c) {
             {"fraction_first_on_rise", static_cast<double>(on_rise) / kRealisations}}}};
 }
 
+namespace {
+OnceCache<SharedSimulation>& simulation_cache() {
+  static OnceCache<SharedSimulation> cache;
+  return cache;
+}
+OnceCache<std::vector<CriteriaSample>>& montecarlo_cache() {
+  static OnceCache<std::vector<CriteriaSample>> cache;
+  return cache;
+}
+}  // namespace
+
+const SharedSimulation& shared_simulation(const Case& c) {
+  return simulation_cache().get(case_to_json(c).dump(), [&] {
+    const SimulationResult r = simulate_case(c);
+    return SharedSimulation{simulation_to_json(r), r.criteria};
+  });
+}
+
 const std::vector<CriteriaSample>& memoised_montecarlo(const Case& c, std::size_t samples, std::uint64_t seed) {
-  static std::mutex mutex;
-  static std::map<std::string, std::vector<CriteriaSample>> memo;
   const std::string key = case_to_json(c).dump() + "|" + std::to_string(samples) + "|" + std::to_string(seed);
-  {
-    std::lock_guard<std::mutex> lock(mutex);
-    if (auto it = memo.find(key); it != memo.end()) return it->second;
-  }
-  MonteCarloOptions o;
-  o.samples = samples;
-  o.seed = seed;
-  std::vector<CriteriaSample> s = montecarlo_samples(c, o);
-  std::lock_guard<std::mutex> lock(mutex);
-  return memo.emplace(key, std::move(s)).first->second;
+  return montecarlo_cache().get(key, [&] {
+    MonteCarloOptions o;
+    o.samples = samples;
+    o.seed = seed;
+    return montecarlo_samples(c, o);
+  });
+}
+
+SharedRunCounts shared_run_counts() {
+  return {simulation_cache().made(), simulation_cache().requests(), montecarlo_cache().made(),
+          montecarlo_cache().requests()};
 }
 
 nlohmann::json ratings_study(const Case& c, std::size_t samples) {
@@ -271,7 +287,7 @@ nlohmann::json ratings_study(const Case& c, std::size_t samples) {
     std::array<double, 5> v{};
     // A perfect profile or one measured table: one deterministic run.
     if (m.lift_error.mode == LiftErrorMode::none || m.lift_error.mode == LiftErrorMode::inspection) {
-      v = take(simulate_case(m).criteria);
+      v = take(shared_simulation(m).criteria);
     } else {
       const std::vector<CriteriaSample>& s = memoised_montecarlo(m, samples, m.lift_error.spec.seed);
       const char* names[] = {"rms_deviation_m_per_s2", "contact_force_N.rise_max", "contact_force_N.rise_min",

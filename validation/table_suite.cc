@@ -3,9 +3,13 @@
 #include "engine/resources.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <exception>
 #include <map>
+#include <mutex>
+#include <set>
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -15,6 +19,8 @@
 #include "engine/csv_file.h"
 #include "engine/json_results.h"
 #include "engine/montecarlo.h"
+#include "engine/parallel.h"
+#include "validation/run_cache.h"
 #include "validation/studies.h"
 #include "validation/table_spec.h"
 #include "validation/toml_strings.h"
@@ -89,15 +95,24 @@ struct CachedResult {
   std::vector<CriteriaSample> samples;  // montecarlo realisations
 };
 
+// The results of the tables' rows, each made once however many rows (of
+// however many tables, on however many threads) ask for it.
 class ResultCache {
  public:
   explicit ResultCache(std::string data_dir) : data_dir_(std::move(data_dir)) {}
 
-  const CachedResult& get(const TableSpec& spec, const std::vector<std::string>& settings) {
+  static std::string key_of(const TableSpec& spec, const std::vector<std::string>& settings) {
     std::string key = spec.command + "|" + std::to_string(spec.samples) + "|" + std::to_string(spec.seed);
     for (const std::string& s : settings) key += "|" + s;
-    auto it = cache_.find(key);
-    if (it != cache_.end()) return it->second;
+    return key;
+  }
+
+  const CachedResult& get(const TableSpec& spec, const std::vector<std::string>& settings) {
+    return cache_.get(key_of(spec, settings), [&] { return make(spec, settings); });
+  }
+
+ private:
+  CachedResult make(const TableSpec& spec, const std::vector<std::string>& settings) const {
     Case c;
     // "${data}" in a setting is the data folder (for the paths of files).
     for (std::string s : settings) {
@@ -108,7 +123,7 @@ class ResultCache {
     if (spec.command == "theory") {
       r.json = theory_to_json(theory_case(c));
     } else if (spec.command == "simulate") {
-      r.json = simulation_to_json(simulate_case(c));
+      r.json = shared_simulation(c).json;
     } else if (spec.command.rfind("study:", 0) == 0) {
       r.json = run_study(spec.command.substr(6), c, spec.samples ? spec.samples : 100);
     } else if (spec.command == "montecarlo") {
@@ -116,11 +131,10 @@ class ResultCache {
     } else {
       throw_input_error(spec.id + ": command", "theory, simulate, montecarlo or study:NAME", "'" + spec.command + "'");
     }
-    return cache_.emplace(key, std::move(r)).first->second;
+    return r;
   }
 
- private:
-  std::map<std::string, CachedResult> cache_;
+  OnceCache<CachedResult> cache_;
   std::string data_dir_;
 };
 
@@ -355,15 +369,67 @@ std::vector<TableResult> run_table_suites(const std::string& data_dir,
       throw_input_error("--suite", "one of " + list, "'" + s + "'");
     }
   }
-  ResultCache cache(data_dir);
-  std::vector<TableResult> results;
+  std::vector<std::size_t> selected;
   for (std::size_t i = 0; i < files.size(); ++i) {
-    const auto& file = files[i];
-    const TableSpec& spec = specs[i];
-    if (!suites.empty() && std::find(suites.begin(), suites.end(), spec.suite) == suites.end()) continue;
-    if (progress) progress(spec.id + " " + spec.title);
-    TableResult r{spec.id, spec.title, spec.suite, file.filename().string(), {}};
+    if (suites.empty() || std::find(suites.begin(), suites.end(), specs[i].suite) != suites.end()) selected.push_back(i);
+  }
+  // Every distinct run the selected tables' rows read, in table and row
+  // order, made on all cores (engine/parallel.h); the tables are then
+  // compared in their order from the results, so the output is the same
+  // for any thread count. A run belongs to the first table that reads it.
+  struct Run {
+    std::size_t table;  // index into `selected`
+    std::vector<std::string> settings;
+    double seconds = 0.0;
+    std::exception_ptr error;
+  };
+  std::vector<Run> runs;
+  {
+    std::set<std::string> keys;
+    for (std::size_t t = 0; t < selected.size(); ++t) {
+      const TableSpec& spec = specs[selected[t]];
+      const Csv csv = read_csv_file(spec.table);
+      for (const std::vector<std::string>& row : csv.rows) {
+        std::vector<std::string> settings = row_settings(spec, csv, row);
+        if (keys.insert(ResultCache::key_of(spec, settings)).second) runs.push_back({t, std::move(settings), 0.0, {}});
+      }
+    }
+  }
+  ResultCache cache(data_dir);
+  std::mutex progress_mutex;
+  std::vector<bool> started(selected.size(), false);
+  parallel_for(runs.size(), 0, [&](std::size_t k) {
+    Run& run = runs[k];
+    const TableSpec& spec = specs[selected[run.table]];
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (!started[run.table]) progress(spec.id + " " + spec.title);
+      started[run.table] = true;
+    }
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      cache.get(spec, run.settings);
+    } catch (const Cancelled&) {
+      throw;
+    } catch (...) {
+      // Kept for its place in the order: the first table's error is the
+      // one reported, whichever thread met it first.
+      run.error = std::current_exception();
+    }
+    run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  });
+  std::vector<double> seconds(selected.size(), 0.0);
+  for (const Run& run : runs) {
+    if (run.error) std::rethrow_exception(run.error);
+    seconds[run.table] += run.seconds;
+  }
+  std::vector<TableResult> results;
+  for (std::size_t t = 0; t < selected.size(); ++t) {
+    const TableSpec& spec = specs[selected[t]];
+    TableResult r{spec.id, spec.title, spec.suite, files[selected[t]].filename().string(), {}};
+    const auto start = std::chrono::steady_clock::now();
     run_table(spec, cache, r);
+    r.seconds = seconds[t] + std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     results.push_back(std::move(r));
   }
   return results;

@@ -20,6 +20,10 @@ struct TableResult {
   std::string suite;
   std::string spec_file;
   std::vector<CheckResult> checks;
+  // Seconds the table's own work took (its runs not already made by an
+  // earlier table); a table whose runs another table made first costs
+  // little. Negative: not measured.
+  double seconds = -1.0;
 };
 
 // Runs every table spec in `data_dir`/validation whose suite is in `suites`
