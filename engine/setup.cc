@@ -86,9 +86,7 @@ Excitation build_excitation(const Setup& s) {
   const double sm = effective_smoothing(e);
   MachinedLift m;
   if (e.mode == LiftErrorMode::simulated) {
-    const DiscreteLiftError knots =
-        simulate_lift_error(*s.error_shape, make_cam_geometry(s.resolved.model.cam), e.spec);
-    m = simulated_machined_lift(s.program, s.error_shape, knots, sm);
+    m = s.error_plan->machine(s.error_plan->draw(e.spec.seed, e.spec.generator), sm);
   } else {
     const InspectionTable& table = *s.inspection;
     DiscreteLiftError knots;
@@ -185,7 +183,11 @@ Setup resolve(const Case& c) {
     if (seg.table) s.table_row_spacing_deg = std::min(s.table_row_spacing_deg, finest_spacing_deg(seg.table->angle_deg, 1.0));
   }
   const LiftErrorMode mode = c.lift_error.mode;
-  if (mode == LiftErrorMode::simulated) s.error_shape = shape_program(c, s.program);
+  if (mode == LiftErrorMode::simulated) {
+    s.error_shape = shape_program(c, s.program);
+    s.error_plan = std::make_shared<const SimulatedLiftErrorPlan>(s.program, s.error_shape,
+                                                                  make_cam_geometry(c.model.cam), c.lift_error.spec);
+  }
   if (mode == LiftErrorMode::inspection || mode == LiftErrorMode::inspection_sampled) {
     s.inspection = std::make_shared<const InspectionTable>(read_inspection_file(c.lift_error.file));
   }

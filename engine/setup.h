@@ -49,6 +49,10 @@ struct Setup {
   // (lift_error.reference_motion): the program itself, or the same segments
   // under a law. Null without simulated error.
   std::shared_ptr<const CamProgram> error_shape;
+  // What every seed of that simulated error shares (its knots' means and
+  // sigmas, the cams' lift and slope there): a realisation draws only its
+  // waviness and fits its spline. Null without simulated error.
+  std::shared_ptr<const SimulatedLiftErrorPlan> error_plan;
   std::shared_ptr<const InspectionTable> inspection;  // lift_error.file, read once
   double table_row_spacing_deg = std::numeric_limits<double>::infinity();  // closest rows of its lift tables
   Excitation excitation;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -26,10 +27,13 @@ double max_pressure_angle(const CamProgram& shape, const CamGeometry& g) {
 }
 }  // namespace
 
-DiscreteLiftError simulate_lift_error(const CamProgram& shape, const CamGeometry& g, const LiftErrorSpec& spec) {
+namespace {
+
+// The draw-independent part of simulate_lift_error: knots, mean, sigma
+// (error_m holds the mean).
+DiscreteLiftError error_mean(const CamProgram& shape, const CamGeometry& g, const LiftErrorSpec& spec) {
   const int n = static_cast<int>(std::lround(360.0 / spec.interval_deg));
   const double phi_max = max_pressure_angle(shape, g);
-  NormalSource normal(spec.seed, spec.generator);
   DiscreteLiftError e;
   for (int k = 0; k < n; ++k) {
     const double theta = kTwoPi * k / n;
@@ -37,13 +41,26 @@ DiscreteLiftError simulate_lift_error(const CamProgram& shape, const CamGeometry
     const double sigma = dwell ? spec.waviness_sd_dwell_m : spec.waviness_sd_m;
     const double mean = phi_max > 0.0 ? spec.size_tolerance_m * pressure_angle(g, shape.at(theta)) / phi_max : 0.0;
     e.angle_rad.push_back(theta);
-    e.error_m.push_back(mean + normal.truncated(sigma));
+    e.error_m.push_back(mean);
     e.sd_m.push_back(sigma);
   }
+  return e;
+}
+
+// The waviness drawn over the mean, in knot order, and the point at 2 pi.
+DiscreteLiftError draw_over(DiscreteLiftError e, std::uint64_t seed, NormalGenerator generator) {
+  NormalSource normal(seed, generator);
+  for (std::size_t k = 0; k < e.error_m.size(); ++k) e.error_m[k] = e.error_m[k] + normal.truncated(e.sd_m[k]);
   e.angle_rad.push_back(kTwoPi);
   e.error_m.push_back(e.error_m.front());
   e.sd_m.push_back(e.sd_m.front());
   return e;
+}
+
+}  // namespace
+
+DiscreteLiftError simulate_lift_error(const CamProgram& shape, const CamGeometry& g, const LiftErrorSpec& spec) {
+  return draw_over(error_mean(shape, g, spec), spec.seed, spec.generator);
 }
 
 SplineLift::SplineLift(SmoothingSpline spline, std::shared_ptr<const CamProgram> added_ideal)
@@ -83,26 +100,40 @@ double max_abs_slope(const SmoothingSpline& s) {
   return m;
 }
 
-double max_abs_slope_difference(const SmoothingSpline& s, const LiftProfile& ideal) {
-  const auto x = s.knots();
+namespace {
+
+constexpr int kSlopeSamples = 32;  // per knot interval
+
+// The sample points of max_abs_slope_difference over knots x.
+std::vector<double> slope_sample_points(std::span<const double> x) {
+  std::vector<double> t;
+  t.reserve((x.size() - 1) * kSlopeSamples + 1);
+  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
+    const double h = x[i + 1] - x[i];
+    for (int j = 0; j < kSlopeSamples; ++j) t.push_back(x[i] + h * j / kSlopeSamples);
+  }
+  t.push_back(x.back());
+  return t;
+}
+
+// `ideal_slope`: s' at the sample points, or empty to evaluate it here.
+double max_abs_slope_difference(const SmoothingSpline& s, const LiftProfile& ideal,
+                                const std::vector<double>& ideal_slope) {
   const auto f = [&](double t) { return std::abs(s.at(t).ds - ideal.at(t).ds); };
-  constexpr int kSamples = 32;          // per knot interval
   constexpr double kCandidate = 0.99;   // refine every sample within 1 % of the largest
   // Brent's search to sqrt(eps) in the angle, as far as a maximum can be
   // located: the value is then exact to rounding (the error is quadratic).
   constexpr int kBrentBits = std::numeric_limits<double>::digits / 2;
+  const std::vector<double> points = slope_sample_points(s.knots());
   std::vector<std::pair<double, double>> samples;  // (t, f(t))
+  samples.reserve(points.size());
   double best = 0.0;
-  for (std::size_t i = 0; i + 1 < x.size(); ++i) {
-    const double h = x[i + 1] - x[i];
-    for (int j = 0; j < kSamples; ++j) {
-      const double t = x[i] + h * j / kSamples;
-      samples.emplace_back(t, f(t));
-      best = std::max(best, samples.back().second);
-    }
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const double t = points[k];
+    const double ds = ideal_slope.empty() ? ideal.at(t).ds : ideal_slope[k];
+    samples.emplace_back(t, std::abs(s.at(t).ds - ds));
+    best = std::max(best, samples.back().second);
   }
-  samples.emplace_back(x.back(), f(x.back()));
-  best = std::max(best, samples.back().second);
   const double threshold = kCandidate * best;
   for (std::size_t k = 0; k < samples.size(); ++k) {
     if (samples[k].second < threshold) continue;
@@ -115,6 +146,12 @@ double max_abs_slope_difference(const SmoothingSpline& s, const LiftProfile& ide
     best = std::max(best, -peak.second);
   }
   return best;
+}
+
+}  // namespace
+
+double max_abs_slope_difference(const SmoothingSpline& s, const LiftProfile& ideal) {
+  return max_abs_slope_difference(s, ideal, {});
 }
 
 namespace {
@@ -132,6 +169,36 @@ MachinedLift simulated_machined_lift(std::shared_ptr<const CamProgram> ideal,
   SmoothingSpline whole = spline_of(*ideal);
   const double rate = reference == ideal ? max_abs_slope_difference(whole, *ideal)
                                          : max_abs_slope_difference(spline_of(*reference), *reference);
+  return {std::make_shared<SplineLift>(std::move(whole), nullptr), e, rate * kMmPerDegPerMPerRad};
+}
+
+SimulatedLiftErrorPlan::SimulatedLiftErrorPlan(std::shared_ptr<const CamProgram> ideal,
+                                               std::shared_ptr<const CamProgram> shape, const CamGeometry& geometry,
+                                               const LiftErrorSpec& spec)
+    : ideal_(std::move(ideal)), shape_(std::move(shape)), mean_(error_mean(*shape_, geometry, spec)) {
+  // The knots as draw() returns them: with the point at 2 pi.
+  std::vector<double> knots = mean_.angle_rad;
+  knots.push_back(kTwoPi);
+  for (double theta : knots) {
+    ideal_lift_.push_back(ideal_->at(theta).s);
+    shape_lift_.push_back(shape_->at(theta).s);
+  }
+  for (double t : slope_sample_points(knots)) shape_slope_.push_back(shape_->at(t).ds);
+}
+
+DiscreteLiftError SimulatedLiftErrorPlan::draw(std::uint64_t seed, NormalGenerator generator) const {
+  return draw_over(mean_, seed, generator);
+}
+
+MachinedLift SimulatedLiftErrorPlan::machine(const DiscreteLiftError& e, double smoothing) const {
+  const auto spline_of = [&](const std::vector<double>& s) {
+    std::vector<double> lift(e.error_m.size());
+    for (std::size_t k = 0; k < lift.size(); ++k) lift[k] = s[k] + e.error_m[k];
+    return SmoothingSpline::fit(e.angle_rad, lift, e.sd_m, smoothing);
+  };
+  SmoothingSpline whole = spline_of(ideal_lift_);
+  const double rate = shape_ == ideal_ ? max_abs_slope_difference(whole, *ideal_, shape_slope_)
+                                       : max_abs_slope_difference(spline_of(shape_lift_), *shape_, shape_slope_);
   return {std::make_shared<SplineLift>(std::move(whole), nullptr), e, rate * kMmPerDegPerMPerRad};
 }
 

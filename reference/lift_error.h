@@ -95,6 +95,31 @@ double max_abs_slope(const SmoothingSpline& spline);
 // inside a piece; the slope of every motion law is continuous).
 double max_abs_slope_difference(const SmoothingSpline& spline, const LiftProfile& ideal);
 
+// What every realisation of one simulated error shares, computed once: the
+// knots with each one's mean and sigma (from the shape's pressure angle and
+// segments), the ideal's and the shape's lift at the knots, and the shape's
+// slope at max_abs_slope_difference's sample points. draw() and machine()
+// return what simulate_lift_error and simulated_machined_lift(ideal, shape,
+// ...) return for the same inputs, to the bit; only the normal draws, the
+// spline fit and the rate's search are made per realisation.
+class SimulatedLiftErrorPlan {
+ public:
+  SimulatedLiftErrorPlan(std::shared_ptr<const CamProgram> ideal, std::shared_ptr<const CamProgram> shape,
+                         const CamGeometry& geometry, const LiftErrorSpec& spec);
+  // simulate_lift_error(*shape, geometry, spec) with spec.seed = seed and
+  // spec.generator = generator.
+  DiscreteLiftError draw(std::uint64_t seed, NormalGenerator generator) const;
+  // simulated_machined_lift(ideal, shape, error, smoothing) for an error
+  // drawn by draw().
+  MachinedLift machine(const DiscreteLiftError& error, double smoothing) const;
+
+ private:
+  std::shared_ptr<const CamProgram> ideal_, shape_;
+  DiscreteLiftError mean_;                       // the error's mean at the knots, with sigma
+  std::vector<double> ideal_lift_, shape_lift_;  // s at the knots
+  std::vector<double> shape_slope_;              // s' at the rate's sample points
+};
+
 // Mean (4.21) and variance (4.22) of several measured realisations at each
 // angle (all on the same angles; at least two realisations).
 struct InspectionStatistics {

@@ -247,6 +247,28 @@ SmoothingSpline SmoothingSpline::fit(std::span<const double> x, std::span<const 
   return s;
 }
 
+namespace {
+
+// upper_bound(k, x) - 1 for k[0] <= x: the interval k[i] <= x < k[i + 1],
+// or the last knot's index from it on. Looked for first where the knots'
+// mean spacing puts x (exact on equally spaced knots, as a simulated
+// error's are, up to rounding), then searched.
+std::size_t interval_of(const std::vector<double>& k, double x) {
+  const std::size_t last = k.size() - 1;
+  if (x >= k[last]) return last;
+  const double guess = (x - k[0]) / (k[last] - k[0]) * static_cast<double>(last);
+  std::size_t i = guess > 0.0 ? std::min(static_cast<std::size_t>(guess), last - 1) : 0;
+  for (int step = 0; step < 2; ++step) {
+    if (k[i] > x) --i;  // i > 0: k[0] <= x
+    else if (k[i + 1] <= x) ++i;
+    else return i;
+  }
+  if (k[i] <= x && x < k[i + 1]) return i;
+  return static_cast<std::size_t>(std::upper_bound(k.begin(), k.end(), x) - k.begin()) - 1;
+}
+
+}  // namespace
+
 SplineValue SmoothingSpline::at(double x) const {
   if (!std::isfinite(x)) {
     throw_input_error("smoothing spline abscissa", "a finite number", format_number(x));
@@ -259,8 +281,7 @@ SplineValue SmoothingSpline::at(double x) const {
   if (x < x_.front()) {
     return {a_.front() + b_.front() * (x - x_.front()), b_.front(), 0.0};
   }
-  const std::size_t i =
-      static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin()) - 1;
+  const std::size_t i = interval_of(x_, x);
   const double t = x - x_[i];
   if (!e_.empty()) {
     return {a_[i] + t * (b_[i] + t * (c_[i] + t * (d_[i] + t * (e_[i] + t * f_[i])))),
@@ -280,8 +301,7 @@ double SmoothingSpline::third_derivative(double x) const {
     if (x < x_.front()) x = x_.front();
   }
   if (!(x >= x_.front())) return 0.0;
-  const std::size_t i =
-      static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), x) - x_.begin()) - 1;
+  const std::size_t i = interval_of(x_, x);
   if (i + 1 >= x_.size()) return 0.0;
   const double t = x - x_[i];
   if (e_.empty()) return 6.0 * d_[i];
