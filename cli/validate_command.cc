@@ -18,6 +18,7 @@
 #include "reports/report.h"
 #include "validation/benchmark_compare.h"
 #include "validation/joint_suite.h"
+#include "validation/run_cache.h"
 #include "validation/table_suite.h"
 
 namespace coscad::cli {
@@ -80,15 +81,23 @@ int print_and_report(const std::vector<TableResult>& tables, const std::vector<J
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // How long each table took (its own work: runs an earlier table made are
-  // shared), after the rows; left out with --no-timing
-  // so that runs compare byte for byte.
+  // How long each table took (its own runs, made side by side with other
+  // tables' on all cores, and its comparisons; a run an earlier table made
+  // is shared, not counted again), after the rows, with the counts of the
+  // shared runs; left out with --no-timing so that runs compare byte for
+  // byte.
   const bool timed = timing && std::any_of(tables.begin(), tables.end(), [](const TableResult& t) { return t.seconds >= 0.0; });
   if (timed) {
-    fmt::print(rows, "\nTime per table [s] (wall time of the table's own work; total {:.2f} s)\n", wall);
+    fmt::print(rows,
+               "\nTime per table [s] (the table's own runs, made side by side with other tables' on all cores, "
+               "and its comparisons; whole run {:.2f} s wall)\n",
+               wall);
     for (const TableResult& t : tables) {
       if (t.seconds >= 0.0) fmt::print(rows, "  {:<12} {:8.2f}\n", t.id, t.seconds);
     }
+    const SharedRunCounts n = shared_run_counts();
+    fmt::print(rows, "Shared runs: {} simulate runs made for {} requests, {} Monte Carlo batches for {} requests\n",
+               n.simulations_made, n.simulations_requested, n.montecarlo_made, n.montecarlo_requested);
   }
   if (!json.empty()) {
     nlohmann::json j{{"checks", checks_to_json(all)},
@@ -111,8 +120,9 @@ int print_and_report(const std::vector<TableResult>& tables, const std::vector<J
     meta.wall_time_s = timing ? wall : -1.0;
     if (timed) {
       ReportTable per_table{"Time per table",
-                            "Wall time of each table's own work in seconds; runs that several tables read are "
-                            "made once, by the first table that needs them, and shared.",
+                            "Wall time in seconds of each table's own runs (made side by side with other "
+                            "tables' on all cores) and comparisons; a run several tables read is made once, "
+                            "for the first of them in this order, and shared.",
                             {"table", "seconds"},
                             {}};
       for (const TableResult& t : tables) {
