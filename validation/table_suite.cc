@@ -418,6 +418,13 @@ std::vector<TableResult> run_table_suites(const std::string& data_dir,
     }
     run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   });
+  // Every table is told once: one whose runs another table made first (or
+  // that has no rows) is told now, before the comparisons.
+  if (progress) {
+    for (std::size_t t = 0; t < selected.size(); ++t) {
+      if (!started[t]) progress(specs[selected[t]].id + " " + specs[selected[t]].title);
+    }
+  }
   std::vector<double> seconds(selected.size(), 0.0);
   for (const Run& run : runs) {
     if (run.error) std::rethrow_exception(run.error);
