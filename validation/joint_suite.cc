@@ -1,6 +1,7 @@
 #include "validation/joint_suite.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -285,9 +286,11 @@ std::vector<JointFamilyResult> run_joint_suite(const std::string& data_dir, std:
   });
   std::vector<JointFamilyResult> out;
   for (const auto& file : files) {
+    const auto start = std::chrono::steady_clock::now();
     out.push_back(is_inspection_family(file)
                       ? run_inspection_family(read_inspection_family(file), validation_dir, samples, progress)
                       : run_family(read_family(file), validation_dir, samples, progress));
+    out.back().seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
   return out;
 }
