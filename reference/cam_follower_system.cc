@@ -113,15 +113,12 @@ std::vector<double> CamFollowerSystem::initial_state() const {
   if (load != 0.0 || s0 != 0.0 || v0 != 0.0) {
     const ContactState c = contact_at(x.data());
     const double k_contact = c.y_sq / (c.r2 * c.compliance_m_per_N);  // K_h cos^2(phi)
-    const double k_vs = params_.camshaft.transverse_stiffness_N_per_m;
-    const double k_f = params_.follower.stiffness_N_per_m;
-    const double k_rs = params_.spring.stiffness_N_per_m;
-    const double k_eq = 1.0 / (1.0 / k_vs + 1.0 / k_contact + 1.0 / k_f);
-    // The spring, compressed by s0 more, adds K_rs s0 to the load.
-    const double df = (load + k_rs * s0) * k_eq / (k_eq + k_rs);
-    x[1] = -df / k_vs;
-    x[2] = x[1] + s0 - df / k_contact;
-    x[3] = x[2] - df / k_f;
+    const StaticPositions y =
+        static_follower_positions(params_.camshaft.transverse_stiffness_N_per_m, k_contact,
+                                  params_.follower.stiffness_N_per_m, params_.spring.stiffness_N_per_m, load, s0);
+    x[1] = y.y1;
+    x[2] = y.y2;
+    x[3] = y.y3;
     x[dof_ + 2] = v0;
     x[dof_ + 3] = v0;
     if (dof_ == 7) {
@@ -191,20 +188,7 @@ SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) cons
 }
 
 CamFollowerSystem::ContactState CamFollowerSystem::contact_at(const double* q) const {
-  const DerivedProperties& d = derived_;
-  ContactState c;
-  c.lift = lift_at(q[0]);
-  const PitchPoint pp = pitch_point(d.geometry, c.lift);
-  c.tan_phi = pp.p / pp.y;
-  const double y_sq = pp.y * pp.y;
-  c.y_sq = y_sq;
-  c.r2 = pp.r2;
-  // K_h cos^2(phi) (s + y1 - y2) with one division after the logarithm of
-  // K_h (the chain every stage waits on).
-  const double compliance = stiffness_.compliance_at_pitch_radius(pp.radius);
-  c.compliance_m_per_N = compliance;
-  c.unclamped_force_N = y_sq * (c.lift.s + q[1] - q[2]) / (pp.r2 * compliance) + d.preload_N;
-  return c;
+  return contact_state(derived_.geometry, stiffness_, lift_at(q[0]), q[1], q[2], derived_.preload_N);
 }
 
 void CamFollowerSystem::values(double, std::span<const double> x, std::span<double> g) const {
@@ -222,21 +206,8 @@ void CamFollowerSystem::event_values(const ContactState& c, std::span<const doub
   // and a held follower's velocity decays to zero without a sign change
   // (the relaxation of accelerate()), so a follower at rest, or hovering at
   // rounding level, gives no events.
-  const double v3 = x[dof_ + 3];
-  g[kFrictionEvent] = v3 * (std::abs(v3) - kStickVelocity_m_per_s) * (derived_.friction_factor * std::abs(c.tan_phi));
-  if (!breaks_.empty()) {
-    // m counts breaks continuously over unwrapped cam angle: cycle * n + i +
-    // fraction of the way from break i to break i + 1.
-    constexpr double two_pi = 2.0 * std::numbers::pi;
-    const std::size_t n = breaks_.size();
-    double cycle = std::floor((x[0] - breaks_[0]) / two_pi);
-    const double w = x[0] - cycle * two_pi;  // in [b_0, b_0 + 2 pi)
-    std::size_t i = 0;
-    while (i + 1 < n && w >= breaks_[i + 1]) ++i;
-    const double next = i + 1 < n ? breaks_[i + 1] : breaks_[0] + two_pi;
-    const double m = cycle * static_cast<double>(n) + static_cast<double>(i) + (w - breaks_[i]) / (next - breaks_[i]);
-    g[kLiftDiscontinuityEvent] = std::sin(std::numbers::pi * m);
-  }
+  g[kFrictionEvent] = friction_event_value(x[dof_ + 3], derived_.friction_factor, c.tan_phi);
+  if (!breaks_.empty()) g[kLiftDiscontinuityEvent] = break_event_value(breaks_, x[0]);
 }
 
 void CamFollowerSystem::evaluate(double t, std::span<const double> x, std::span<double> dx,
@@ -340,21 +311,10 @@ void CamFollowerSystem::accelerate(double t, const double* q, const double* v,
   // follower breaks away at F_max, the way `free` pushes it.
   const double free = follower_link - spring_on_follower - work_load_N(theta);
   const double friction_max = d.friction_factor * fv * std::abs(tan_phi);
-  int mode;
-  double hold = 0.0;
-  if (frozen) {
-    mode = frozen->friction;
-    if (mode == 0) hold = free + d.follower_mass_kg * v3 * (1.0 / kStickRelaxation_s);
-  } else if (v3 > kStickVelocity_m_per_s) {
-    mode = 1;
-  } else if (v3 < -kStickVelocity_m_per_s) {
-    mode = -1;
-  } else {
-    hold = free + d.follower_mass_kg * v3 * (1.0 / kStickRelaxation_s);
-    mode = hold > friction_max ? 1 : (hold < -friction_max ? -1 : 0);
-  }
-  const double friction = mode == 0 ? hold : (mode > 0 ? friction_max : -friction_max);
-  if (found) *found = Mode{g0 > 0.0, mode};
+  const GuideFriction gf = guide_friction(free, friction_max, v3, d.follower_mass_kg,
+                                          frozen ? &frozen->friction : nullptr);
+  const double friction = gf.force_N;
+  if (found) *found = Mode{g0 > 0.0, gf.mode};
   const double y3_acc = (free - friction) * inverse_.follower;
 
   acc[0] = theta_acc;

@@ -41,6 +41,7 @@
 
 #include "reference/cam_program.h"
 #include "reference/contact.h"
+#include "reference/follower_forces.h"
 #include "reference/kinematics.h"
 #include "reference/parameters.h"
 #include "reference/return_spring.h"
@@ -158,18 +159,8 @@ class CamFollowerSystem {
   // on the positions q = x[0..n) alone; the accelerations then add the
   // velocities. rhs(t, x, dxdt) is dq/dt = v and
   // dv/dt = accelerations(t, q, v, position_terms(t, q)), to the bit.
-  struct ContactState {
-    LiftValues lift;
-    double tan_phi;
-    // cos^2(phi) = y_sq / r2 and K_h = 1 / compliance, taken only where a
-    // sample reads them (two divisions off every right-hand side).
-    double y_sq;                // (y0 + s)^2
-    double r2;                  // (y0 + s)^2 + (ds - e)^2
-    double compliance_m_per_N;  // 1 / K_h
-    double unclamped_force_N;   // g0 = K_h cos^2(phi) (s + y1 - y2) + F_p
-    double cos2_phi() const { return y_sq / r2; }
-    double stiffness_N_per_m() const { return 1.0 / compliance_m_per_N; }
-  };
+  // The contact (reference/follower_forces.h) at the positions.
+  using ContactState = coscad::ContactState;
   using PositionTerms = ContactState;
   PositionTerms position_terms(double t, const double* q) const;
   // dv/dt into a[0..n).
@@ -179,12 +170,10 @@ class CamFollowerSystem {
   void values_with(double t, std::span<const double> x, const PositionTerms& contact,
                    std::span<double> g) const;
 
-  // The guide friction's stick band (docs/model.md section 7.2, R36): for
-  // |y3'| <= kStickVelocity the friction is the force that holds the
-  // follower, bounded by the Coulomb force, plus the force that brings the
-  // velocity left in the band to zero over kStickRelaxation.
-  static constexpr double kStickVelocity_m_per_s = 1e-9;
-  static constexpr double kStickRelaxation_s = 1e-3;
+  // The guide friction's stick band (docs/model.md section 7.2, R36;
+  // reference/follower_forces.h).
+  static constexpr double kStickVelocity_m_per_s = coscad::kStickVelocity_m_per_s;
+  static constexpr double kStickRelaxation_s = coscad::kStickRelaxation_s;
 
   // Where the right-hand side switches branch: the contact closed or open,
   // and the guide friction at +F_max, -F_max (sliding, or breaking away in
@@ -208,6 +197,16 @@ class CamFollowerSystem {
   const DerivedProperties& derived() const { return derived_; }
   const CamProgram& program() const { return *program_; }
   const LiftProfile& lift() const { return *lift_; }
+  // The lift values at cam angle theta: the machined lift's.
+  LiftValues lift_at(double theta) const {
+    return ideal_lift_ ? program_->at(theta) : lift_->at(theta);
+  }
+  bool ideal_lift() const { return ideal_lift_; }
+  // K_h(R_c) of derived().contact.
+  const ContactStiffness& contact_stiffness() const { return stiffness_; }
+  // The cam angles [rad], sorted, where the lift's acceleration or the work
+  // load steps (the restart event g2).
+  const std::vector<double>& breaks() const { return breaks_; }
 
  private:
   // What the equations found besides dx/dt (for the samples).
@@ -231,9 +230,6 @@ class CamFollowerSystem {
   // The contact at positions q (cam angle theta = q[0], shaft y1 = q[1],
   // roller y2 = q[2]).
   ContactState contact_at(const double* q) const;
-  LiftValues lift_at(double theta) const {
-    return ideal_lift_ ? program_->at(theta) : lift_->at(theta);
-  }
   // g of values() from the contact at x.
   void event_values(const ContactState& c, std::span<const double> x, std::span<double> g) const;
 
