@@ -63,6 +63,7 @@ add_library(coscad_reference
   reference/contact.cc
   reference/return_spring.cc
   reference/cam_follower_system.cc
+  reference/reduced_follower_system.cc
   reference/criteria.cc
   reference/theoretical_characteristics.cc
   reference/modal_analysis.cc

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "reference/lift_error.h"
+#include "reference/model_kind.h"
 #include "reference/parameters.h"
 #include "solvers/cvode_method.h"
 
@@ -67,6 +68,9 @@ struct CaseFiles {
 struct Case {
   CamFollowerParameters model = thesis_basic_parameters();
   int cycles = 3;  // Tables 6.2 onwards report the third cycle
+  // model.kind: the full seven-degree-of-freedom model, or a reduced one
+  // (docs/model.md section 18).
+  ModelKind model_kind = ModelKind::seven_dof;
   // dynamic: the 7-DOF model; kinematic: a perfectly rigid system, the
   // tolerance effects alone (Table 6.5).
   Analysis analysis = Analysis::dynamic;

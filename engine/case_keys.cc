@@ -19,6 +19,12 @@ namespace {
 
 using namespace key_values;
 
+const NameTable<ModelKind>& model_kind_names() {
+  static const NameTable<ModelKind> t = {
+      {ModelKind::seven_dof, "seven_dof"}, {ModelKind::one_mass, "one_mass"}, {ModelKind::two_mass, "two_mass"}};
+  return t;
+}
+
 
 struct KeyDef {
   std::string key;
@@ -88,6 +94,23 @@ const std::vector<KeyDef>& registry() {
       KeyDef d{"cycles", Type::integer, "", {1, 1000, false, false}, {}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) { c.cycles = static_cast<int>(std::get<double>(v)); };
       d.get = [](const Case& c) -> CaseValue { return static_cast<double>(c.cycles); };
+      k.push_back(d);
+    }
+    {
+      KeyDef d{"model.kind", Type::text,
+               "the model: seven_dof, the full model of docs/model.md; one_mass or two_mass, a rigid cam at "
+               "constant speed driving one follower mass, or a roller and a follower mass, through the Hertz "
+               "contact (docs/model.md section 18); the JSON echo leaves out seven_dof",
+               {}, names_of(model_kind_names()), "", {}, {}};
+      d.set = [](Case& c, const CaseValue& v) {
+        c.model_kind = value_of(model_kind_names(), "model.kind", std::get<std::string>(v));
+      };
+      // The default is written as unset: every existing echo stays as it was.
+      d.empty_means_unset = true;
+      d.get = [](const Case& c) -> CaseValue {
+        return c.model_kind == ModelKind::seven_dof ? std::string()
+                                                    : std::string(name_of(model_kind_names(), c.model_kind));
+      };
       k.push_back(d);
     }
     {
@@ -407,6 +430,8 @@ bool is_case_table(const std::string& prefix) {
 // A default as a case file spells it: numbers in full precision, text
 // quoted, an empty text or list as what it means.
 std::string default_text(const KeyDef& d) {
+  // model.kind reads back unset for its default (the JSON echo leaves it out).
+  if (d.key == "model.kind") return "'" + std::string(name_of(model_kind_names(), ModelKind::seven_dof)) + "'";
   const CaseValue v = d.get(Case{});
   if (const auto* s = std::get_if<std::string>(&v); s && s->empty()) return "none";
   if (const auto* s = std::get_if<std::string>(&v); s && d.type != Type::text) return *s;  // an unset optional number
@@ -558,7 +583,40 @@ void check_case(const Case& c) {
   validate_case(c);
 }
 
+namespace {
+
+// A reduced model (model.kind one_mass or two_mass) reads no key of the parts
+// it leaves out: such a key set to other than its default is refused,
+// never ignored.
+void check_reduced_model_keys(const Case& c) {
+  if (c.model_kind == ModelKind::seven_dof) return;
+  const bool one = c.model_kind == ModelKind::one_mass;
+  const std::string kind = std::string(name_of(model_kind_names(), c.model_kind));
+  const Case defaults;
+  for (const KeyDef& d : registry()) {
+    std::string why;
+    if (d.key.rfind("camshaft.", 0) == 0) {
+      why = "the cam is rigid and turns at the drive speed";
+    } else if (d.key == "spring.surge" || d.key == "spring.damping_split") {
+      why = "the return spring is massless";
+    } else if (one && (d.key == "follower.stiffness_N_per_m" || d.key == "follower.damping_ratio")) {
+      why = "roller and follower are one rigid body";
+    } else {
+      continue;
+    }
+    const CaseValue value = d.get(c);
+    if (value == d.get(defaults)) continue;
+    throw_input_error(d.key,
+                      "its default " + default_text(d) + " for model.kind = " + kind + " (" + why +
+                          ": the model does not read the key; leave it out, or model.kind = seven_dof)",
+                      show(value));
+  }
+}
+
+}  // namespace
+
 void validate_case(const Case& c) {
+  check_reduced_model_keys(c);
   const double outputs = 360.0 / c.solver.output_step_deg;
   if (std::abs(outputs - std::round(outputs)) > 1e-9 * outputs) {
     throw_input_error("solver.output_step_deg", "a step in (0, 10] deg that divides 360 deg",

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <type_traits>
 
 #include "engine/cancel.h"
 #include "engine/case_keys.h"
@@ -11,6 +12,7 @@
 #include "reference/input_error.h"
 #include "reference/rigid_kinematics.h"
 #include "reference/cam_follower_system.h"
+#include "reference/reduced_follower_system.h"
 #include "reference/modal_analysis.h"
 #include "reference/return_spring.h"
 #include "solvers/cvode_integrator.h"
@@ -28,17 +30,45 @@ std::string state_text(std::span<const double> x) {
   return s + "]";
 }
 
+// What the results record of a model's state, and where its events are:
+// the full model's state as it is, a reduced model's in the full model's
+// order (ReducedFollowerSystem::full_state), so that the trace's columns and
+// the flights read both alike.
+std::size_t recorded_state_size(const CamFollowerSystem& s) { return s.size(); }
+std::size_t recorded_state_size(const ReducedFollowerSystem&) { return ReducedFollowerSystem::kFullStateSize; }
+void record_state(const CamFollowerSystem&, double, std::span<const double> x, std::vector<double>& out) {
+  out.insert(out.end(), x.begin(), x.end());
+}
+void record_state(const ReducedFollowerSystem& s, double t, std::span<const double> x, std::vector<double>& out) {
+  double full[ReducedFollowerSystem::kFullStateSize];
+  s.full_state(t, x, full);
+  out.insert(out.end(), std::begin(full), std::end(full));
+}
+// The cam angle theta_c [rad] and the closing velocity d(s + y1 - y2)/dt at
+// an event.
+double event_cam_angle(const CamFollowerSystem&, double, std::span<const double> x) { return x[0]; }
+double event_cam_angle(const ReducedFollowerSystem& s, double t, std::span<const double>) { return s.cam_angle(t); }
+double event_closing_velocity(const CamFollowerSystem& s, double, std::span<const double> x) {
+  // s'(theta) theta' + y1' - y2'.
+  const std::size_t n = s.degrees_of_freedom();
+  return s.lift().at(x[0]).ds * x[n] + x[n + 1] - x[n + 2];
+}
+double event_closing_velocity(const ReducedFollowerSystem& s, double t, std::span<const double> x) {
+  return s.closing_velocity(t, x);
+}
+
 // Collects the reported cycle and the events, and stops a run whose state
 // turns non-finite, naming the time, cam angle, index and last good values.
+template <class System>
 class Recorder {
  public:
-  Recorder(const CamFollowerSystem& system, SimulationResult& r, double t_first)
+  Recorder(const System& system, SimulationResult& r, double t_first)
       : system_(system), r_(r), t_first_(t_first), last_good_(system.size()) {}
 
   void sample(double t, std::span<const double> x) {
     check_finite(t, x);
     r_.cycle.push_back(system_.sample(t, x));
-    r_.states.insert(r_.states.end(), x.begin(), x.end());
+    record_state(system_, t, x, r_.states);
   }
 
   // Every RK4 step and every output point: also where a cancelled run
@@ -70,20 +100,19 @@ class Recorder {
   void event(double t, std::span<const double> x, std::size_t k, int direction) {
     ++r_.events_located;
     if (t < t_first_) return;
-    if (k == CamFollowerSystem::kLiftDiscontinuityEvent) return;  // a restart, not a result
-    const char* kind = k == CamFollowerSystem::kFrictionEvent ? "friction_reversal"
+    if (k == System::kLiftDiscontinuityEvent) return;  // a restart, not a result
+    const char* kind = k == System::kFrictionEvent ? "friction_reversal"
                        : direction < 0                       ? "lift_off"
                                                              : "recontact";
     const double deg = 180.0 / std::numbers::pi;
-    const std::size_t n = system_.degrees_of_freedom();
     const double drive = std::fmod(system_.derived().omega_rad_per_s * t * deg, 360.0);
-    // Closing velocity d(s + y1 - y2)/dt = s'(theta) theta' + y1' - y2'.
-    const double closing = system_.lift().at(x[0]).ds * x[n] + x[n + 1] - x[n + 2];
-    r_.events.push_back({kind, t, wrap_angle(x[0]) * deg, system_.program().segment_index(x[0]), drive, closing});
+    const double theta = event_cam_angle(system_, t, x);
+    const double closing = event_closing_velocity(system_, t, x);
+    r_.events.push_back({kind, t, wrap_angle(theta) * deg, system_.program().segment_index(theta), drive, closing});
   }
 
  private:
-  const CamFollowerSystem& system_;
+  const System& system_;
   SimulationResult& r_;
   double cam_angle_deg(double t) const { return t * system_.derived().omega_rad_per_s * 180.0 / std::numbers::pi; }
 
@@ -93,7 +122,8 @@ class Recorder {
   bool good_ = false;
 };
 
-void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, SimulationResult& r,
+template <class System>
+void run_rk4(const Case& c, const System& system, Recorder<System>& rec, SimulationResult& r,
              std::size_t first_output, std::size_t total_outputs) {
   const double omega = system.derived().omega_rad_per_s;
   const double dt = c.solver.step_deg * std::numbers::pi / 180.0 / omega;
@@ -106,11 +136,14 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
   // and the friction (not the lift's breaks, which RK4 steps across); the
   // event state is the step's end with theta_c moved back to the event time
   // by theta_c' (docs/model.md section 11.2).
-  o.located_events = CamFollowerSystem::kLiftDiscontinuityEvent;
+  o.located_events = System::kLiftDiscontinuityEvent;
   o.check_finite = false;  // the recorder names the time, cam angle and last good state
   o.event_state = [n](const Rk4EventPoint& p, std::span<double> xe) {
     std::copy(p.state_end.begin(), p.state_end.end(), xe.begin());
-    xe[0] = xe[0] - (1.0 - p.fraction) * (p.t_end - p.t_begin) * p.state_end[n];
+    // A reduced model's cam angle is w t, not a state.
+    if constexpr (std::is_same_v<System, CamFollowerSystem>) {
+      xe[0] = xe[0] - (1.0 - p.fraction) * (p.t_end - p.t_begin) * p.state_end[n];
+    }
   };
   // The output grid on the step times themselves (t from the step count).
   std::vector<double> grid;
@@ -147,30 +180,12 @@ Options explicit_rk_options(const SolverSettings& s) {
   return o;
 }
 
-}  // namespace
-
-SimulationResult simulate_case(const Case& c) { return simulate(resolve(c)); }
-
-SimulationResult simulate(const Setup& setup) {
-  require_cuttable(setup);
-  const Case& c = setup.resolved;
-  const auto start = std::chrono::steady_clock::now();
-  const Excitation& excitation = setup.excitation;
-  const CamFollowerSystem& system = *setup.system;
-  SimulationResult r;
-  r.resolved = c;
-  r.program = setup.program;
-  r.warnings = setup.cam.warnings;
-  r.derived = system.derived();
-  r.lift_error_knots = excitation.knots.angle_rad.size();
-  r.table_fits = system.program().table_fits();
-  r.program_warnings = system.program().warnings();
+// The dynamics of one model over the case's cycles into r: the reported
+// cycle, its states, the events and the solver's work.
+template <class System>
+void run_dynamics(const Case& c, const System& system, SimulationResult& r) {
   const double omega = system.derived().omega_rad_per_s;
-
-  if (c.analysis == Analysis::kinematic) {
-    r.cycle = rigid_cycle(system, c.solver.output_step_deg);
-  } else {
-    r.state_size = system.size();
+    r.state_size = recorded_state_size(system);
     const double dt_out = c.solver.output_step_deg * std::numbers::pi / 180.0 / omega;
     const std::size_t per_cycle = static_cast<std::size_t>(std::lround(360.0 / c.solver.output_step_deg));
     const std::size_t total = per_cycle * static_cast<std::size_t>(c.cycles);
@@ -179,7 +194,7 @@ SimulationResult simulate(const Setup& setup) {
     // next cycle's start) excluded.
     r.cycle.reserve(per_cycle);
     r.states.reserve(per_cycle * r.state_size);
-    Recorder rec(system, r, static_cast<double>(first) * dt_out);
+    Recorder<System> rec(system, r, static_cast<double>(first) * dt_out);
     if (c.solver.method == SolverMethod::rk4) {
       run_rk4(c, system, rec, r, first, total);
     } else {
@@ -211,6 +226,36 @@ SimulationResult simulate(const Setup& setup) {
       } catch (const std::runtime_error& e) {
         throw rec.failure("solver " + to_string(c.solver.method) + ": " + e.what());
       }
+    }
+}
+
+}  // namespace
+
+SimulationResult simulate_case(const Case& c) { return simulate(resolve(c)); }
+
+SimulationResult simulate(const Setup& setup) {
+  require_cuttable(setup);
+  const Case& c = setup.resolved;
+  const auto start = std::chrono::steady_clock::now();
+  const Excitation& excitation = setup.excitation;
+  const CamFollowerSystem& system = *setup.system;
+  SimulationResult r;
+  r.resolved = c;
+  r.program = setup.program;
+  r.warnings = setup.cam.warnings;
+  r.derived = setup.reduced ? setup.reduced->derived() : system.derived();
+  r.lift_error_knots = excitation.knots.angle_rad.size();
+  r.table_fits = system.program().table_fits();
+  r.program_warnings = system.program().warnings();
+  const double omega = system.derived().omega_rad_per_s;
+
+  if (c.analysis == Analysis::kinematic) {
+    r.cycle = rigid_cycle(system, c.solver.output_step_deg);
+  } else {
+    if (setup.reduced) {
+      run_dynamics(c, *setup.reduced, r);
+    } else {
+      run_dynamics(c, system, r);
     }
   }
   r.criteria = compute_criteria(r.cycle, system.program(), omega);

@@ -8,6 +8,7 @@
 #include "engine/inspection_file.h"
 #include "engine/lift_table_file.h"
 #include "reference/cam_follower_system.h"
+#include "reference/reduced_follower_system.h"
 #include "reference/input_error.h"
 
 namespace coscad {
@@ -138,7 +139,16 @@ CamGeometryCheck check_cam(const Setup& s) {
 void build_realisation(Setup& s, const CamFollowerParameters& params) {
   s.excitation = build_excitation(s);
   s.cam = check_cam(s);
-  s.system = std::make_shared<const CamFollowerSystem>(params, s.program, s.excitation.lift);
+  if (s.resolved.model_kind == ModelKind::seven_dof) {
+    s.system = std::make_shared<const CamFollowerSystem>(params, s.program, s.excitation.lift);
+    s.reduced.reset();
+    return;
+  }
+  // A reduced model: its spring is massless (docs/model.md section 18).
+  CamFollowerParameters massless = params;
+  massless.spring.surge = false;
+  s.system = std::make_shared<const CamFollowerSystem>(massless, s.program, s.excitation.lift);
+  s.reduced = std::make_shared<const ReducedFollowerSystem>(s.system, s.resolved.model_kind);
 }
 
 }  // namespace

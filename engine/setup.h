@@ -21,7 +21,8 @@
 
 namespace coscad {
 
-class CamFollowerSystem;  // reference/cam_follower_system.h
+class CamFollowerSystem;      // reference/cam_follower_system.h
+class ReducedFollowerSystem;  // reference/reduced_follower_system.h
 struct InspectionTable;   // engine/inspection_file.h
 
 // The lift that drives the model: the ideal program, or with
@@ -53,7 +54,13 @@ struct Setup {
   double table_row_spacing_deg = std::numeric_limits<double>::infinity();  // closest rows of its lift tables
   Excitation excitation;
   CamGeometryCheck cam;
+  // The full model of the case's parameters (for model.kind one_mass and
+  // two_mass without surge: the model the reduced one is a limit of, whose
+  // program, lift, contact and work load it shares).
   std::shared_ptr<const CamFollowerSystem> system;
+  // The reduced model for model.kind one_mass or two_mass (null for
+  // seven_dof): what simulate() runs then.
+  std::shared_ptr<const ReducedFollowerSystem> reduced;
 
   // What is cut and drives the model: the machined lift, or the program.
   const LiftProfile& machined_lift() const;

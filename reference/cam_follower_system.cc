@@ -154,15 +154,28 @@ SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) cons
   Forces f;
   evaluate(t, x, std::span<double>(dx, size()), contact, f);
   const double theta = x[0];
-  const double w = derived_.omega_rad_per_s;
+  const SampleForces sf{f.vertical_N,
+                        f.friction_N,
+                        f.torque_N_m,
+                        f.follower_accel_m_per_s2,
+                        f.spring_N,
+                        params_.follower.roller_mass_kg * dx[dof_ + 2],
+                        derived_.follower_mass_kg * dx[dof_ + 3]};
+  return make_system_sample(derived_, *program_, ideal_lift_, t, theta, x[dof_], contact, sf, work_load_N(theta));
+}
+
+SystemSample make_system_sample(const DerivedProperties& d, const CamProgram& program, bool ideal_lift, double t,
+                                double theta, double cam_speed, const ContactState& contact, const SampleForces& f,
+                                double work_load_N) {
+  const double w = d.omega_rad_per_s;
   // The ideal program's values at theta: the machined lift's own when there
   // is no lift error.
-  const LiftValues ideal = ideal_lift_ ? contact.lift : program_->at(theta);
+  const LiftValues ideal = ideal_lift ? contact.lift : program.at(theta);
   SystemSample s{};
   s.time_s = t;
   s.cam_angle_rad = theta;
-  s.cam_speed_rad_per_s = x[dof_];
-  s.segment = program_->segment_index(theta);
+  s.cam_speed_rad_per_s = cam_speed;
+  s.segment = program.segment_index(theta);
   s.theoretical_accel_m_per_s2 = ideal.d2s * w * w;
   s.lift_m = contact.lift.s;
   s.ideal_lift_m = ideal.s;
@@ -176,14 +189,13 @@ SystemSample CamFollowerSystem::sample(double t, std::span<const double> x) cons
   s.theoretical_velocity_m_per_s = ideal.ds * w;
   s.theoretical_jerk_m_per_s3 = ideal.d3s * (w * w * w);
   s.contact_stress_Pa =
-      hertz_contact_stress_Pa(derived_.contact, s.contact_force_N, profile_curvature_radius(derived_.geometry, contact.lift));
+      hertz_contact_stress_Pa(d.contact, s.contact_force_N, profile_curvature_radius(d.geometry, contact.lift));
   // The spring margin's forces (docs/model.md section 12.3): S, the spring's
   // whole force on the follower, and Q, the force the follower needs to
   // follow the cam, -(M_r y2'' + M_f y3'' + F_w). The equations give
   // S - Q = F_v - F_cb.
-  s.spring_force_N = derived_.preload_N + f.spring_N;
-  s.spring_required_force_N = -(params_.follower.roller_mass_kg * dx[dof_ + 2] +
-                                derived_.follower_mass_kg * dx[dof_ + 3] + work_load_N(theta));
+  s.spring_force_N = d.preload_N + f.spring_N;
+  s.spring_required_force_N = -(f.roller_inertia_N + f.follower_inertia_N + work_load_N);
   return s;
 }
 

@@ -94,6 +94,27 @@ struct SystemSample {
   }
 };
 
+// What the equations found besides dx/dt, for a sample: the forces and
+// the inertia terms of the spring margin's Q.
+struct SampleForces {
+  double vertical_N;               // F_v
+  double friction_N;               // F_cb, signed
+  double torque_N_m;               // T_c
+  double follower_accel_m_per_s2;  // the valve-side mass's acceleration
+  double spring_N;                 // the spring's force on the follower less F_p
+  double roller_inertia_N;         // M_r y2'' (0 where the roller is not a mass of its own)
+  double follower_inertia_N;       // M_f y3''
+};
+
+// The sample of a model at time t and cam angle theta (cam speed
+// cam_speed) from the contact there and the forces: the same fields for
+// every model (the full one and the reduced ones, reduced_follower_system.h).
+// `derived` gives F_p and the contact; `program` the ideal program, whose
+// values are the contact's lift's when ideal_lift.
+SystemSample make_system_sample(const DerivedProperties& derived, const CamProgram& program, bool ideal_lift,
+                                double t, double theta, double cam_speed, const ContactState& contact,
+                                const SampleForces& forces, double work_load_N);
+
 class CamFollowerSystem {
  public:
   // `lift` is the machined lift that drives the dynamics; null means the
