@@ -169,6 +169,8 @@ void run_rk4(const Case& c, const System& system, Recorder<System>& rec, Simulat
   }
 }
 
+constexpr std::size_t kExplicitMaxSteps = 100'000'000;  // the explicit methods' max_steps
+
 // The case's tolerances for an explicit Runge-Kutta integrator (rk45,
 // dop853), with room for the longest runs' step counts.
 template <class Options>
@@ -176,7 +178,7 @@ Options explicit_rk_options(const SolverSettings& s) {
   Options o;
   o.rtol = s.rtol;
   o.atol = s.atol;
-  o.max_steps = 100'000'000;
+  o.max_steps = kExplicitMaxSteps;
   return o;
 }
 
@@ -229,6 +231,73 @@ void run_dynamics(const Case& c, const System& system, SimulationResult& r) {
     }
 }
 
+// An explicit method's step is bounded by its stability on the stiffest
+// mode whatever the tolerance: |lambda| h within the stability region,
+// which meets the imaginary and the negative real axis within these bounds
+// (DOPRI5 about 3.3, DOP853 about 6; taken generously, so that the count
+// is a lower bound). |lambda| >= w for every mode (= w for zeta <= 1).
+constexpr double kRk45StabilityBound = 3.5;
+constexpr double kDop853StabilityBound = 6.5;
+// An undamped stiff mode (modal damping ratio under kUndampedRatio) never
+// decays from what the contact's switches excite, so the error control
+// resolves it: rk45 and dop853 then take about 1.7-1.9 step attempts per
+// radian of the mode (measured: K_f = 1e10 and 1e13, all damping 0; a
+// roller of 1e-6 kg on K_f = 1e13). 0.3 per radian is below every one.
+constexpr double kUndampedRatio = 1e-3;
+constexpr double kUndampedStepsPerRadian = 0.3;
+
+// The stiff limit (issue: every damping 0, stiffnesses at the top of their
+// ranges): an rk45 or dop853 run that cannot finish within max_steps on its
+// stiffest mode stops at once, before integrating, naming the mode, its
+// frequency and damping and what to set.
+void check_explicit_step_budget(const Case& c, const CamFollowerSystem& system) {
+  if (c.solver.method != SolverMethod::rk45 && c.solver.method != SolverMethod::dop853) return;
+  struct Candidate {
+    double w, zeta;
+    std::string name, stiffness_key, damping_key;
+  };
+  const CamFollowerParameters& p = system.parameters();
+  const DerivedProperties& d = system.derived();
+  const double k_sf = p.camshaft.torsional_stiffness_N_m_per_rad;
+  Candidate worst{std::sqrt(k_sf / d.total_inertia_kg_m2),
+                  (p.camshaft.torsional_damping_N_m_s_per_rad + p.camshaft.bearing_damping_N_m_s_per_rad) /
+                      (2.0 * std::sqrt(k_sf * d.total_inertia_kg_m2)),
+                  "the torsional mode of the camshaft", "camshaft.torsional_stiffness_N_m_per_rad",
+                  "camshaft.torsional_damping_N_m_s_per_rad"};
+  static const char* names[] = {"the camshaft's transverse mode (y1)", "the roller's mode (y2, between K_h and K_f)",
+                                "the follower's mode (y3)", "a surge mode of the spring (y4)",
+                                "a surge mode of the spring (y5)", "a surge mode of the spring (y6)"};
+  for (const TranslationalMode& m : translational_modes(system)) {
+    if (m.frequency_rad_per_s <= worst.w) continue;
+    const std::size_t i = m.dominant;
+    worst = {m.frequency_rad_per_s, m.damping_ratio, names[std::min<std::size_t>(i, 5)],
+             i == 0 ? "camshaft.transverse_stiffness_N_per_m"
+                    : (i <= 2 ? "follower.stiffness_N_per_m" : "spring.stiffness_N_per_m"),
+             i == 0 ? "camshaft.transverse_damping_N_s_per_m" : (i <= 1 ? "follower.damping_ratio" : "spring.damping_ratio")};
+  }
+  const double bound = c.solver.method == SolverMethod::rk45 ? kRk45StabilityBound : kDop853StabilityBound;
+  const double omega = d.omega_rad_per_s;
+  const double t_end = 2.0 * std::numbers::pi * c.cycles / omega;
+  const bool undamped = worst.zeta < kUndampedRatio;
+  const double h_max = undamped ? 1.0 / (kUndampedStepsPerRadian * worst.w) : bound / worst.w;
+  const double steps = t_end / h_max;
+  if (steps <= static_cast<double>(kExplicitMaxSteps)) return;
+  const double deg = 180.0 / std::numbers::pi;
+  const double rk4_step_deg = 2.0 * std::numbers::sqrt2 / worst.w * omega * deg;
+  const std::string method = to_string(c.solver.method);
+  const std::string damping = undamped ? "undamped (damping ratio " + format_readable(worst.zeta) + ": set " +
+                                             worst.damping_key + " > 0, or solver.method = cvode)"
+                                       : "damping ratio " + format_readable(worst.zeta);
+  throw SolverFailure("solver " + method + " cannot finish this case: its stiffest mode, " + worst.name + ", at " +
+                      format_readable(worst.w) + " rad/s (" + format_readable(worst.w / (2.0 * std::numbers::pi)) +
+                      " Hz), " + damping + ", bounds its step to about " + format_readable(h_max) + " s, at least " +
+                      format_readable(steps) + " steps over " + std::to_string(c.cycles) +
+                      " cycles, more than max_steps = " + std::to_string(kExplicitMaxSteps) +
+                      "; set solver.method = cvode (implicit: the step is not bound by the stiff mode), or lower " +
+                      worst.stiffness_key + " (rk4 would need solver.step_deg <= " + format_readable(rk4_step_deg) +
+                      " deg, its stability limit 2.83 / w)");
+}
+
 }  // namespace
 
 SimulationResult simulate_case(const Case& c) { return simulate(resolve(c)); }
@@ -255,6 +324,7 @@ SimulationResult simulate(const Setup& setup) {
     if (setup.reduced) {
       run_dynamics(c, *setup.reduced, r);
     } else {
+      check_explicit_step_budget(c, system);
       run_dynamics(c, system, r);
     }
   }

@@ -21,6 +21,19 @@ namespace coscad {
 // Translational modal frequencies, ascending [rad/s].
 std::vector<double> translational_modal_frequencies(const CamFollowerSystem& system);
 
+// A translational mode with its damping: the undamped frequency, the modal
+// damping ratio zeta = phi^T C phi / (2 w phi^T M phi) of the viscous
+// dampers (C_vs: y1-ground, C_f: y2-y3, the chain's C4..C1 or C_rs
+// y3-ground; the contact has none), and the coordinate with the largest
+// share of the mode's kinetic energy (0: y1, 1: y2, 2: y3, 3..5: y4..y6).
+struct TranslationalMode {
+  double frequency_rad_per_s;
+  double damping_ratio;
+  std::size_t dominant;
+};
+// Ascending in frequency; the frequencies are translational_modal_frequencies'.
+std::vector<TranslationalMode> translational_modes(const CamFollowerSystem& system);
+
 // The three-mass spring chain alone with the follower held (A.11), by the
 // same eigensolver, ascending [rad/s]; A.12 says 2, 4, 6 sqrt(K0/M0).
 std::array<double, 3> spring_chain_modal_frequencies(const SpringParameters& spring);
