@@ -45,6 +45,7 @@ coscad_add_test(test_setup test_setup.cc)
 coscad_add_test(test_table_segments test_table_segments.cc)
 coscad_add_test(test_table_rounding test_table_rounding.cc)
 coscad_add_test(test_designer_numbers test_designer_numbers.cc)
+coscad_add_test(test_reduced_models test_reduced_models.cc)
 
 # The command line as a user meets it: exit codes, messages, no output file
 # on bad input.
