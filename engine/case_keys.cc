@@ -585,25 +585,27 @@ void check_case(const Case& c) {
 
 namespace {
 
-// A reduced model (model.kind one_mass or two_mass) reads no key of the parts
-// it leaves out: such a key set to other than its default is refused,
-// never ignored.
+// Why a reduced model (model.kind one_mass or two_mass) does not read `key`
+// (a key of a part it leaves out); empty for a key it reads, and for every
+// key of seven_dof.
+std::string unread_reason(ModelKind kind, const std::string& key) {
+  if (kind == ModelKind::seven_dof) return "";
+  if (key.rfind("camshaft.", 0) == 0) return "the cam is rigid and turns at the drive speed";
+  if (key == "spring.surge" || key == "spring.damping_split") return "the return spring is massless";
+  if (kind == ModelKind::one_mass && (key == "follower.stiffness_N_per_m" || key == "follower.damping_ratio")) {
+    return "roller and follower are one rigid body";
+  }
+  return "";
+}
+
+// Such a key set to other than its default is refused, never ignored.
 void check_reduced_model_keys(const Case& c) {
   if (c.model_kind == ModelKind::seven_dof) return;
-  const bool one = c.model_kind == ModelKind::one_mass;
   const std::string kind = std::string(name_of(model_kind_names(), c.model_kind));
   const Case defaults;
   for (const KeyDef& d : registry()) {
-    std::string why;
-    if (d.key.rfind("camshaft.", 0) == 0) {
-      why = "the cam is rigid and turns at the drive speed";
-    } else if (d.key == "spring.surge" || d.key == "spring.damping_split") {
-      why = "the return spring is massless";
-    } else if (one && (d.key == "follower.stiffness_N_per_m" || d.key == "follower.damping_ratio")) {
-      why = "roller and follower are one rigid body";
-    } else {
-      continue;
-    }
+    const std::string why = unread_reason(c.model_kind, d.key);
+    if (why.empty()) continue;
     const CaseValue value = d.get(c);
     if (value == d.get(defaults)) continue;
     throw_input_error(d.key,
@@ -678,6 +680,9 @@ std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& 
     // An unset optional number reads back as the text of its default rule
     // (for `coscad keys`); the echo leaves it out, so it reads back unset.
     if (std::holds_alternative<std::string>(value) && d.type != Type::text) continue;
+    // A reduced model's echo leaves out the keys it does not read (they are
+    // at their defaults: check_reduced_model_keys).
+    if (!unread_reason(c.model_kind, d.key).empty()) continue;
     v.emplace_back(d.key, std::move(value));
   }
   return v;

@@ -85,7 +85,8 @@ bool is_path_key(const std::string& key);
 bool is_integer_key(const std::string& key);
 
 // Resolved scalar values in document order, for the JSON echo of a case
-// (unset optional numbers left out).
+// (unset optional numbers left out, and the keys a reduced model.kind does
+// not read).
 std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& c);
 
 }  // namespace coscad
