@@ -337,12 +337,35 @@ SimulationResult simulate(const Setup& setup) {
   return r;
 }
 
+namespace {
+
+// A reduced model's modes on the lower dwell (phi = 0, K_h on the base
+// circle), ascending [rad/s]: one_mass sqrt((K_h + K_rs) / m); two_mass the
+// two of M_r on K_h and K_f, M_f on K_f and K_rs (docs/model.md section 18).
+std::vector<double> reduced_modal_frequencies(const ReducedFollowerSystem& r) {
+  const DerivedProperties& d = r.derived();
+  const CamFollowerParameters& p = r.parameters();
+  const double k_h = d.contact_stiffness_base_N_per_m, k_rs = p.spring.stiffness_N_per_m;
+  if (r.kind() == ModelKind::one_mass) return {std::sqrt((k_h + k_rs) / r.valve_side_mass_kg())};
+  const double k_f = p.follower.stiffness_N_per_m, m1 = r.cam_side_mass_kg(), m2 = r.valve_side_mass_kg();
+  // det(K - w^2 M) = 0: m1 m2 w^4 - (m1 (k_f + k_rs) + m2 (k_h + k_f)) w^2 + (k_h + k_f)(k_f + k_rs) - k_f^2 = 0.
+  const double a = m1 * m2, b = m1 * (k_f + k_rs) + m2 * (k_h + k_f);
+  const double c = (k_h + k_f) * (k_f + k_rs) - k_f * k_f;
+  const double root = std::sqrt(b * b - 4.0 * a * c);
+  return {std::sqrt(2.0 * c / (b + root)), std::sqrt((b + root) / (2.0 * a))};
+}
+
+}  // namespace
+
 std::string rk4_stability_warning(const Setup& s) {
   const Case& c = s.resolved;
   if (c.solver.method != SolverMethod::rk4 || c.analysis == Analysis::kinematic) return "";
   const CamFollowerSystem& system = *s.system;
-  double w_max = natural_frequencies(system).torsional_rad_per_s;
-  for (double w : translational_modal_frequencies(system)) w_max = std::max(w_max, w);
+  // A reduced model has no torsion and only its own modes.
+  double w_max = s.reduced ? 0.0 : natural_frequencies(system).torsional_rad_per_s;
+  for (double w : s.reduced ? reduced_modal_frequencies(*s.reduced) : translational_modal_frequencies(system)) {
+    w_max = std::max(w_max, w);
+  }
   const double h = c.solver.step_deg * std::numbers::pi / 180.0 / system.derived().omega_rad_per_s;
   // RK4's stability region meets the imaginary axis at 2 sqrt(2); lightly
   // damped modes sit close to that axis. Warn from 90 % of it.
@@ -370,10 +393,10 @@ TheoryResult theory(const Setup& s) {
   if (!stress.empty()) geometry.warnings.push_back(stress);
   return {s.resolved,
           s.program,
-          system.derived(),
+          s.reduced ? s.reduced->derived() : system.derived(),
           theoretical_maxima(system),
           natural_frequencies(system),
-          translational_modal_frequencies(system),
+          s.reduced ? reduced_modal_frequencies(*s.reduced) : translational_modal_frequencies(system),
           spring_chain_modal_frequencies(s.resolved.model.spring),
           spring_chain_closed_form_modes(s.resolved.model.spring),
           s.program->table_fits(),
