@@ -221,6 +221,13 @@ void run_dynamics(const Case& c, const System& system, SimulationResult& r) {
           o.method = c.solver.cvode_method;
           o.rtol = c.solver.rtol;
           o.atol = c.solver.atol;
+          if constexpr (std::is_same_v<System, ReducedFollowerSystem>) {
+            // A reduced model starts at rest in its static equilibrium with
+            // dx/dt = 0 (its state holds no cam angle that moves at w):
+            // CVODE's first step, scaled on dx/dt, would cross the whole run
+            // unchecked. Its steps are bounded by the output interval.
+            o.max_step = dt_out;
+          }
           r.stats = CvodeIntegrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
         }
       } catch (const SolverFailure&) {

@@ -168,11 +168,14 @@ TEST_CASE("every solver runs the reduced models and they agree", "[reduced]") {
     std::vector<double> fmax;
     for (const char* method : {"rk4", "rk45", "dop853", "cvode"}) {
       const SimulationResult r =
-          simulate_case(with({"model.kind=" + kind, std::string("solver.method=") + method, "cycles=2"}));
+          simulate_case(with({"model.kind=" + kind, std::string("solver.method=") + method}));
       REQUIRE(r.state_size == 8);
       REQUIRE(r.criteria.contact_force_max_N);
       fmax.push_back(r.criteria.contact_force_max_N->value);
       CHECK(r.criteria.speed_variation_pct == 0.0);
+      // A run that starts at rest (dx/dt = 0) must still step through the
+      // cycles: CVODE once took three steps over the whole run.
+      CHECK(r.stats.steps > 1000);
     }
     INFO(kind << ": rk4 " << fmax[0] << ", rk45 " << fmax[1] << ", dop853 " << fmax[2] << ", cvode " << fmax[3]);
     for (double f : fmax) CHECK(std::abs(f - fmax[2]) < 2e-3 * fmax[2]);
