@@ -19,6 +19,12 @@ namespace {
 
 using namespace key_values;
 
+const NameTable<ModelKind>& model_kind_names() {
+  static const NameTable<ModelKind> t = {
+      {ModelKind::seven_dof, "seven_dof"}, {ModelKind::one_mass, "one_mass"}, {ModelKind::two_mass, "two_mass"}};
+  return t;
+}
+
 
 struct KeyDef {
   std::string key;
@@ -88,6 +94,23 @@ const std::vector<KeyDef>& registry() {
       KeyDef d{"cycles", Type::integer, "", {1, 1000, false, false}, {}, "", {}, {}};
       d.set = [](Case& c, const CaseValue& v) { c.cycles = static_cast<int>(std::get<double>(v)); };
       d.get = [](const Case& c) -> CaseValue { return static_cast<double>(c.cycles); };
+      k.push_back(d);
+    }
+    {
+      KeyDef d{"model.kind", Type::text,
+               "the model: seven_dof, the full model of docs/model.md; one_mass or two_mass, a rigid cam at "
+               "constant speed driving one follower mass, or a roller and a follower mass, through the Hertz "
+               "contact (docs/model.md section 18); the JSON echo leaves out seven_dof",
+               {}, names_of(model_kind_names()), "", {}, {}};
+      d.set = [](Case& c, const CaseValue& v) {
+        c.model_kind = value_of(model_kind_names(), "model.kind", std::get<std::string>(v));
+      };
+      // The default is written as unset: every existing echo stays as it was.
+      d.empty_means_unset = true;
+      d.get = [](const Case& c) -> CaseValue {
+        return c.model_kind == ModelKind::seven_dof ? std::string()
+                                                    : std::string(name_of(model_kind_names(), c.model_kind));
+      };
       k.push_back(d);
     }
     {
@@ -413,6 +436,8 @@ bool is_case_table(const std::string& prefix) {
 // A default as a case file spells it: numbers in full precision, text
 // quoted, an empty text or list as what it means.
 std::string default_text(const KeyDef& d) {
+  // model.kind reads back unset for its default (the JSON echo leaves it out).
+  if (d.key == "model.kind") return "'" + std::string(name_of(model_kind_names(), ModelKind::seven_dof)) + "'";
   const CaseValue v = d.get(Case{});
   if (const auto* s = std::get_if<std::string>(&v); s && s->empty()) return "none";
   if (const auto* s = std::get_if<std::string>(&v); s && d.type != Type::text) return *s;  // an unset optional number
@@ -564,7 +589,42 @@ void check_case(const Case& c) {
   validate_case(c);
 }
 
+namespace {
+
+// Why a reduced model (model.kind one_mass or two_mass) does not read `key`
+// (a key of a part it leaves out); empty for a key it reads, and for every
+// key of seven_dof.
+std::string unread_reason(ModelKind kind, const std::string& key) {
+  if (kind == ModelKind::seven_dof) return "";
+  if (key.rfind("camshaft.", 0) == 0) return "the cam is rigid and turns at the drive speed";
+  if (key == "spring.surge" || key == "spring.damping_split") return "the return spring is massless";
+  if (kind == ModelKind::one_mass && (key == "follower.stiffness_N_per_m" || key == "follower.damping_ratio")) {
+    return "roller and follower are one rigid body";
+  }
+  return "";
+}
+
+// Such a key set to other than its default is refused, never ignored.
+void check_reduced_model_keys(const Case& c) {
+  if (c.model_kind == ModelKind::seven_dof) return;
+  const std::string kind = std::string(name_of(model_kind_names(), c.model_kind));
+  const Case defaults;
+  for (const KeyDef& d : registry()) {
+    const std::string why = unread_reason(c.model_kind, d.key);
+    if (why.empty()) continue;
+    const CaseValue value = d.get(c);
+    if (value == d.get(defaults)) continue;
+    throw_input_error(d.key,
+                      "its default " + default_text(d) + " for model.kind = " + kind + " (" + why +
+                          ": the model does not read the key; leave it out, or model.kind = seven_dof)",
+                      show(value));
+  }
+}
+
+}  // namespace
+
 void validate_case(const Case& c) {
+  check_reduced_model_keys(c);
   const double outputs = 360.0 / c.solver.output_step_deg;
   if (std::abs(outputs - std::round(outputs)) > 1e-9 * outputs) {
     throw_input_error("solver.output_step_deg", "a step in (0, 10] deg that divides 360 deg",
@@ -626,6 +686,9 @@ std::vector<std::pair<std::string, CaseValue>> resolved_case_values(const Case& 
     // An unset optional number reads back as the text of its default rule
     // (for `coscad keys`); the echo leaves it out, so it reads back unset.
     if (std::holds_alternative<std::string>(value) && d.type != Type::text) continue;
+    // A reduced model's echo leaves out the keys it does not read (they are
+    // at their defaults: check_reduced_model_keys).
+    if (!unread_reason(c.model_kind, d.key).empty()) continue;
     v.emplace_back(d.key, std::move(value));
   }
   return v;

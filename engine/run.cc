@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <type_traits>
 
 #include "engine/cancel.h"
 #include "engine/case_keys.h"
@@ -11,6 +12,7 @@
 #include "reference/input_error.h"
 #include "reference/rigid_kinematics.h"
 #include "reference/cam_follower_system.h"
+#include "reference/reduced_follower_system.h"
 #include "reference/modal_analysis.h"
 #include "reference/return_spring.h"
 #include "solvers/cvode_integrator.h"
@@ -28,17 +30,45 @@ std::string state_text(std::span<const double> x) {
   return s + "]";
 }
 
+// What the results record of a model's state, and where its events are:
+// the full model's state as it is, a reduced model's in the full model's
+// order (ReducedFollowerSystem::full_state), so that the trace's columns and
+// the flights read both alike.
+std::size_t recorded_state_size(const CamFollowerSystem& s) { return s.size(); }
+std::size_t recorded_state_size(const ReducedFollowerSystem&) { return ReducedFollowerSystem::kFullStateSize; }
+void record_state(const CamFollowerSystem&, double, std::span<const double> x, std::vector<double>& out) {
+  out.insert(out.end(), x.begin(), x.end());
+}
+void record_state(const ReducedFollowerSystem& s, double t, std::span<const double> x, std::vector<double>& out) {
+  double full[ReducedFollowerSystem::kFullStateSize];
+  s.full_state(t, x, full);
+  out.insert(out.end(), std::begin(full), std::end(full));
+}
+// The cam angle theta_c [rad] and the closing velocity d(s + y1 - y2)/dt at
+// an event.
+double event_cam_angle(const CamFollowerSystem&, double, std::span<const double> x) { return x[0]; }
+double event_cam_angle(const ReducedFollowerSystem& s, double t, std::span<const double>) { return s.cam_angle(t); }
+double event_closing_velocity(const CamFollowerSystem& s, double, std::span<const double> x) {
+  // s'(theta) theta' + y1' - y2'.
+  const std::size_t n = s.degrees_of_freedom();
+  return s.lift().at(x[0]).ds * x[n] + x[n + 1] - x[n + 2];
+}
+double event_closing_velocity(const ReducedFollowerSystem& s, double t, std::span<const double> x) {
+  return s.closing_velocity(t, x);
+}
+
 // Collects the reported cycle and the events, and stops a run whose state
 // turns non-finite, naming the time, cam angle, index and last good values.
+template <class System>
 class Recorder {
  public:
-  Recorder(const CamFollowerSystem& system, SimulationResult& r, double t_first)
+  Recorder(const System& system, SimulationResult& r, double t_first)
       : system_(system), r_(r), t_first_(t_first), last_good_(system.size()) {}
 
   void sample(double t, std::span<const double> x) {
     check_finite(t, x);
     r_.cycle.push_back(system_.sample(t, x));
-    r_.states.insert(r_.states.end(), x.begin(), x.end());
+    record_state(system_, t, x, r_.states);
   }
 
   // Every RK4 step and every output point: also where a cancelled run
@@ -70,20 +100,19 @@ class Recorder {
   void event(double t, std::span<const double> x, std::size_t k, int direction) {
     ++r_.events_located;
     if (t < t_first_) return;
-    if (k == CamFollowerSystem::kLiftDiscontinuityEvent) return;  // a restart, not a result
-    const char* kind = k == CamFollowerSystem::kFrictionEvent ? "friction_reversal"
+    if (k == System::kLiftDiscontinuityEvent) return;  // a restart, not a result
+    const char* kind = k == System::kFrictionEvent ? "friction_reversal"
                        : direction < 0                       ? "lift_off"
                                                              : "recontact";
     const double deg = 180.0 / std::numbers::pi;
-    const std::size_t n = system_.degrees_of_freedom();
     const double drive = std::fmod(system_.derived().omega_rad_per_s * t * deg, 360.0);
-    // Closing velocity d(s + y1 - y2)/dt = s'(theta) theta' + y1' - y2'.
-    const double closing = system_.lift().at(x[0]).ds * x[n] + x[n + 1] - x[n + 2];
-    r_.events.push_back({kind, t, wrap_angle(x[0]) * deg, system_.program().segment_index(x[0]), drive, closing});
+    const double theta = event_cam_angle(system_, t, x);
+    const double closing = event_closing_velocity(system_, t, x);
+    r_.events.push_back({kind, t, wrap_angle(theta) * deg, system_.program().segment_index(theta), drive, closing});
   }
 
  private:
-  const CamFollowerSystem& system_;
+  const System& system_;
   SimulationResult& r_;
   double cam_angle_deg(double t) const { return t * system_.derived().omega_rad_per_s * 180.0 / std::numbers::pi; }
 
@@ -93,7 +122,8 @@ class Recorder {
   bool good_ = false;
 };
 
-void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, SimulationResult& r,
+template <class System>
+void run_rk4(const Case& c, const System& system, Recorder<System>& rec, SimulationResult& r,
              std::size_t first_output, std::size_t total_outputs) {
   const double omega = system.derived().omega_rad_per_s;
   const double dt = c.solver.step_deg * std::numbers::pi / 180.0 / omega;
@@ -106,11 +136,14 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
   // and the friction (not the lift's breaks, which RK4 steps across); the
   // event state is the step's end with theta_c moved back to the event time
   // by theta_c' (docs/model.md section 11.2).
-  o.located_events = CamFollowerSystem::kLiftDiscontinuityEvent;
+  o.located_events = System::kLiftDiscontinuityEvent;
   o.check_finite = false;  // the recorder names the time, cam angle and last good state
   o.event_state = [n](const Rk4EventPoint& p, std::span<double> xe) {
     std::copy(p.state_end.begin(), p.state_end.end(), xe.begin());
-    xe[0] = xe[0] - (1.0 - p.fraction) * (p.t_end - p.t_begin) * p.state_end[n];
+    // A reduced model's cam angle is w t, not a state.
+    if constexpr (std::is_same_v<System, CamFollowerSystem>) {
+      xe[0] = xe[0] - (1.0 - p.fraction) * (p.t_end - p.t_begin) * p.state_end[n];
+    }
   };
   // The output grid on the step times themselves (t from the step count).
   std::vector<double> grid;
@@ -136,6 +169,8 @@ void run_rk4(const Case& c, const CamFollowerSystem& system, Recorder& rec, Simu
   }
 }
 
+constexpr std::size_t kExplicitMaxSteps = 100'000'000;  // the explicit methods' max_steps
+
 // The case's tolerances for an explicit Runge-Kutta integrator (rk45,
 // dop853), with room for the longest runs' step counts.
 template <class Options>
@@ -143,34 +178,16 @@ Options explicit_rk_options(const SolverSettings& s) {
   Options o;
   o.rtol = s.rtol;
   o.atol = s.atol;
-  o.max_steps = 100'000'000;
+  o.max_steps = kExplicitMaxSteps;
   return o;
 }
 
-}  // namespace
-
-SimulationResult simulate_case(const Case& c) { return simulate(resolve(c)); }
-
-SimulationResult simulate(const Setup& setup) {
-  require_cuttable(setup);
-  const Case& c = setup.resolved;
-  const auto start = std::chrono::steady_clock::now();
-  const Excitation& excitation = setup.excitation;
-  const CamFollowerSystem& system = *setup.system;
-  SimulationResult r;
-  r.resolved = c;
-  r.program = setup.program;
-  r.warnings = setup.cam.warnings;
-  r.derived = system.derived();
-  r.lift_error_knots = excitation.knots.angle_rad.size();
-  r.table_fits = system.program().table_fits();
-  r.program_warnings = system.program().warnings();
+// The dynamics of one model over the case's cycles into r: the reported
+// cycle, its states, the events and the solver's work.
+template <class System>
+void run_dynamics(const Case& c, const System& system, SimulationResult& r) {
   const double omega = system.derived().omega_rad_per_s;
-
-  if (c.analysis == Analysis::kinematic) {
-    r.cycle = rigid_cycle(system, c.solver.output_step_deg);
-  } else {
-    r.state_size = system.size();
+    r.state_size = recorded_state_size(system);
     const double dt_out = c.solver.output_step_deg * std::numbers::pi / 180.0 / omega;
     const std::size_t per_cycle = static_cast<std::size_t>(std::lround(360.0 / c.solver.output_step_deg));
     const std::size_t total = per_cycle * static_cast<std::size_t>(c.cycles);
@@ -179,7 +196,7 @@ SimulationResult simulate(const Setup& setup) {
     // next cycle's start) excluded.
     r.cycle.reserve(per_cycle);
     r.states.reserve(per_cycle * r.state_size);
-    Recorder rec(system, r, static_cast<double>(first) * dt_out);
+    Recorder<System> rec(system, r, static_cast<double>(first) * dt_out);
     if (c.solver.method == SolverMethod::rk4) {
       run_rk4(c, system, rec, r, first, total);
     } else {
@@ -204,6 +221,13 @@ SimulationResult simulate(const Setup& setup) {
           o.method = c.solver.cvode_method;
           o.rtol = c.solver.rtol;
           o.atol = c.solver.atol;
+          if constexpr (std::is_same_v<System, ReducedFollowerSystem>) {
+            // A reduced model starts at rest in its static equilibrium with
+            // dx/dt = 0 (its state holds no cam angle that moves at w):
+            // CVODE's first step, scaled on dx/dt, would cross the whole run
+            // unchecked. Its steps are bounded by the output interval.
+            o.max_step = dt_out;
+          }
           r.stats = CvodeIntegrator(o).integrate(system, x, 0.0, t_end, grid, observer, system, on_event);
         }
       } catch (const SolverFailure&) {
@@ -211,6 +235,104 @@ SimulationResult simulate(const Setup& setup) {
       } catch (const std::runtime_error& e) {
         throw rec.failure("solver " + to_string(c.solver.method) + ": " + e.what());
       }
+    }
+}
+
+// An explicit method's step is bounded by its stability on the stiffest
+// mode whatever the tolerance: |lambda| h within the stability region,
+// which meets the imaginary and the negative real axis within these bounds
+// (DOPRI5 about 3.3, DOP853 about 6; taken generously, so that the count
+// is a lower bound). |lambda| >= w for every mode (= w for zeta <= 1).
+constexpr double kRk45StabilityBound = 3.5;
+constexpr double kDop853StabilityBound = 6.5;
+// An undamped stiff mode (modal damping ratio under kUndampedRatio) never
+// decays from what the contact's switches excite, so the error control
+// resolves it: rk45 and dop853 then take about 1.7-1.9 step attempts per
+// radian of the mode (measured: K_f = 1e10 and 1e13, all damping 0; a
+// roller of 1e-6 kg on K_f = 1e13). 0.3 per radian is below every one.
+constexpr double kUndampedRatio = 1e-3;
+constexpr double kUndampedStepsPerRadian = 0.3;
+
+// The stiff limit (issue: every damping 0, stiffnesses at the top of their
+// ranges): an rk45 or dop853 run that cannot finish within max_steps on its
+// stiffest mode stops at once, before integrating, naming the mode, its
+// frequency and damping and what to set.
+void check_explicit_step_budget(const Case& c, const CamFollowerSystem& system) {
+  if (c.solver.method != SolverMethod::rk45 && c.solver.method != SolverMethod::dop853) return;
+  struct Candidate {
+    double w, zeta;
+    std::string name, stiffness_key, damping_key;
+  };
+  const CamFollowerParameters& p = system.parameters();
+  const DerivedProperties& d = system.derived();
+  const double k_sf = p.camshaft.torsional_stiffness_N_m_per_rad;
+  Candidate worst{std::sqrt(k_sf / d.total_inertia_kg_m2),
+                  (p.camshaft.torsional_damping_N_m_s_per_rad + p.camshaft.bearing_damping_N_m_s_per_rad) /
+                      (2.0 * std::sqrt(k_sf * d.total_inertia_kg_m2)),
+                  "the torsional mode of the camshaft", "camshaft.torsional_stiffness_N_m_per_rad",
+                  "camshaft.torsional_damping_N_m_s_per_rad"};
+  static const char* names[] = {"the camshaft's transverse mode (y1)", "the roller's mode (y2, between K_h and K_f)",
+                                "the follower's mode (y3)", "a surge mode of the spring (y4)",
+                                "a surge mode of the spring (y5)", "a surge mode of the spring (y6)"};
+  for (const TranslationalMode& m : translational_modes(system)) {
+    if (m.frequency_rad_per_s <= worst.w) continue;
+    const std::size_t i = m.dominant;
+    worst = {m.frequency_rad_per_s, m.damping_ratio, names[std::min<std::size_t>(i, 5)],
+             i == 0 ? "camshaft.transverse_stiffness_N_per_m"
+                    : (i <= 2 ? "follower.stiffness_N_per_m" : "spring.stiffness_N_per_m"),
+             i == 0 ? "camshaft.transverse_damping_N_s_per_m" : (i <= 1 ? "follower.damping_ratio" : "spring.damping_ratio")};
+  }
+  const double bound = c.solver.method == SolverMethod::rk45 ? kRk45StabilityBound : kDop853StabilityBound;
+  const double omega = d.omega_rad_per_s;
+  const double t_end = 2.0 * std::numbers::pi * c.cycles / omega;
+  const bool undamped = worst.zeta < kUndampedRatio;
+  const double h_max = undamped ? 1.0 / (kUndampedStepsPerRadian * worst.w) : bound / worst.w;
+  const double steps = t_end / h_max;
+  if (steps <= static_cast<double>(kExplicitMaxSteps)) return;
+  const double deg = 180.0 / std::numbers::pi;
+  const double rk4_step_deg = 2.0 * std::numbers::sqrt2 / worst.w * omega * deg;
+  const std::string method = to_string(c.solver.method);
+  const std::string damping = undamped ? "undamped (damping ratio " + format_readable(worst.zeta) + ": set " +
+                                             worst.damping_key + " > 0, or solver.method = cvode)"
+                                       : "damping ratio " + format_readable(worst.zeta);
+  throw SolverFailure("solver " + method + " cannot finish this case: its stiffest mode, " + worst.name + ", at " +
+                      format_readable(worst.w) + " rad/s (" + format_readable(worst.w / (2.0 * std::numbers::pi)) +
+                      " Hz), " + damping + ", bounds its step to about " + format_readable(h_max) + " s, at least " +
+                      format_readable(steps) + " steps over " + std::to_string(c.cycles) +
+                      " cycles, more than max_steps = " + std::to_string(kExplicitMaxSteps) +
+                      "; set solver.method = cvode (implicit: the step is not bound by the stiff mode), or lower " +
+                      worst.stiffness_key + " (rk4 would need solver.step_deg <= " + format_readable(rk4_step_deg) +
+                      " deg, its stability limit 2.83 / w)");
+}
+
+}  // namespace
+
+SimulationResult simulate_case(const Case& c) { return simulate(resolve(c)); }
+
+SimulationResult simulate(const Setup& setup) {
+  require_cuttable(setup);
+  const Case& c = setup.resolved;
+  const auto start = std::chrono::steady_clock::now();
+  const Excitation& excitation = setup.excitation;
+  const CamFollowerSystem& system = *setup.system;
+  SimulationResult r;
+  r.resolved = c;
+  r.program = setup.program;
+  r.warnings = setup.cam.warnings;
+  r.derived = setup.reduced ? setup.reduced->derived() : system.derived();
+  r.lift_error_knots = excitation.knots.angle_rad.size();
+  r.table_fits = system.program().table_fits();
+  r.program_warnings = system.program().warnings();
+  const double omega = system.derived().omega_rad_per_s;
+
+  if (c.analysis == Analysis::kinematic) {
+    r.cycle = rigid_cycle(system, c.solver.output_step_deg);
+  } else {
+    if (setup.reduced) {
+      run_dynamics(c, *setup.reduced, r);
+    } else {
+      check_explicit_step_budget(c, system);
+      run_dynamics(c, system, r);
     }
   }
   r.criteria = compute_criteria(r.cycle, system.program(), omega);
@@ -222,12 +344,35 @@ SimulationResult simulate(const Setup& setup) {
   return r;
 }
 
+namespace {
+
+// A reduced model's modes on the lower dwell (phi = 0, K_h on the base
+// circle), ascending [rad/s]: one_mass sqrt((K_h + K_rs) / m); two_mass the
+// two of M_r on K_h and K_f, M_f on K_f and K_rs (docs/model.md section 18).
+std::vector<double> reduced_modal_frequencies(const ReducedFollowerSystem& r) {
+  const DerivedProperties& d = r.derived();
+  const CamFollowerParameters& p = r.parameters();
+  const double k_h = d.contact_stiffness_base_N_per_m, k_rs = p.spring.stiffness_N_per_m;
+  if (r.kind() == ModelKind::one_mass) return {std::sqrt((k_h + k_rs) / r.valve_side_mass_kg())};
+  const double k_f = p.follower.stiffness_N_per_m, m1 = r.cam_side_mass_kg(), m2 = r.valve_side_mass_kg();
+  // det(K - w^2 M) = 0: m1 m2 w^4 - (m1 (k_f + k_rs) + m2 (k_h + k_f)) w^2 + (k_h + k_f)(k_f + k_rs) - k_f^2 = 0.
+  const double a = m1 * m2, b = m1 * (k_f + k_rs) + m2 * (k_h + k_f);
+  const double c = (k_h + k_f) * (k_f + k_rs) - k_f * k_f;
+  const double root = std::sqrt(b * b - 4.0 * a * c);
+  return {std::sqrt(2.0 * c / (b + root)), std::sqrt((b + root) / (2.0 * a))};
+}
+
+}  // namespace
+
 std::string rk4_stability_warning(const Setup& s) {
   const Case& c = s.resolved;
   if (c.solver.method != SolverMethod::rk4 || c.analysis == Analysis::kinematic) return "";
   const CamFollowerSystem& system = *s.system;
-  double w_max = natural_frequencies(system).torsional_rad_per_s;
-  for (double w : translational_modal_frequencies(system)) w_max = std::max(w_max, w);
+  // A reduced model has no torsion and only its own modes.
+  double w_max = s.reduced ? 0.0 : natural_frequencies(system).torsional_rad_per_s;
+  for (double w : s.reduced ? reduced_modal_frequencies(*s.reduced) : translational_modal_frequencies(system)) {
+    w_max = std::max(w_max, w);
+  }
   const double h = c.solver.step_deg * std::numbers::pi / 180.0 / system.derived().omega_rad_per_s;
   // RK4's stability region meets the imaginary axis at 2 sqrt(2); lightly
   // damped modes sit close to that axis. Warn from 90 % of it.
@@ -255,10 +400,10 @@ TheoryResult theory(const Setup& s) {
   if (!stress.empty()) geometry.warnings.push_back(stress);
   return {s.resolved,
           s.program,
-          system.derived(),
+          s.reduced ? s.reduced->derived() : system.derived(),
           theoretical_maxima(system),
           natural_frequencies(system),
-          translational_modal_frequencies(system),
+          s.reduced ? reduced_modal_frequencies(*s.reduced) : translational_modal_frequencies(system),
           spring_chain_modal_frequencies(s.resolved.model.spring),
           spring_chain_closed_form_modes(s.resolved.model.spring),
           s.program->table_fits(),
