@@ -75,7 +75,7 @@ TEST_CASE("the full model converges to each reduced model as its rigid links sti
   for (const char* rpm : {"1500", "2600"}) {
     for (const std::string kind : {"one_mass", "two_mass"}) {
       const std::vector<std::string> common{"cam.contact_eta_m2_per_N=1e-9", std::string("speed_rpm=") + rpm,
-                                            "solver.method=dop853", "cycles=2"};
+                                            "solver.method=dop853", "solver.rtol=1e-10", "solver.atol=1e-14", "cycles=2"};
       std::vector<std::string> r = common;
       r.push_back("model.kind=" + kind);
       const SimulationResult reduced = simulate_case(with(r));
