@@ -423,7 +423,12 @@ std::string sensitivity_table(const SensitivityResult& r) {
       std::string note;
       if (d.argmax_moved) {
         note = text("argmax moves from %.2f deg to", d.argmax_cam_angle_deg);
-        for (double a : d.moved_to_deg) note += text(" %.2f", a);
+        // The perturbed runs' angles as printed, each once (two runs often land on one sample).
+        std::vector<std::string> seen;
+        for (double a : d.moved_to_deg) {
+          const std::string at = text(" %.2f", a);
+          if (std::find(seen.begin(), seen.end(), at) == seen.end()) seen.push_back(at), note += at;
+        }
       }
       out += text("  %-42s %12.5g %13.5g %10.2g %11.4g  %s\n", row.key->key.c_str(), row.key->value, d.derivative,
                   d.error, d.elasticity, note.c_str());
