@@ -16,7 +16,21 @@ import json
 import os
 import sys
 
-import matplotlib
+# The python3 first on PATH may not be Debian's (e.g. a pyenv shim) and then
+# has no Debian python3-matplotlib: run again under /usr/bin/python3, as
+# make_figures.py does.
+try:
+    import matplotlib
+except ImportError:
+    _debian = "/usr/bin/python3"
+    if (os.environ.get("COSCAD_TORNADO_CHARTS_REEXEC") != "1"
+            and os.path.realpath(sys.executable) != os.path.realpath(_debian)
+            and os.access(_debian, os.X_OK)):
+        os.environ["COSCAD_TORNADO_CHARTS_REEXEC"] = "1"
+        os.execv(_debian, [_debian, os.path.abspath(__file__)] + sys.argv[1:])
+    sys.stderr.write("tornado_charts: error: python module matplotlib not found for "
+                     f"{sys.executable} (install Debian package python3-matplotlib)\n")
+    sys.exit(1)
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
