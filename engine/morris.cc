@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdarg>
 #include <cstdio>
 #include <fstream>
 #include <numeric>
@@ -17,6 +16,7 @@
 #include "engine/parallel.h"
 #include "engine/run.h"
 #include "reference/input_error.h"
+#include "reports/printf_string.h"
 
 namespace coscad {
 namespace {
@@ -64,17 +64,6 @@ std::mt19937_64 generator(std::uint64_t seed, std::size_t t) {
 // standard library, unlike std::uniform_int_distribution).
 std::size_t draw(std::mt19937_64& g, std::size_t n) { return static_cast<std::size_t>(g() % n); }
 
-[[gnu::format(printf, 1, 2)]] std::string text(const char* format, ...) {
-  va_list args, again;
-  va_start(args, format);
-  va_copy(again, args);
-  const int n = std::vsnprintf(nullptr, 0, format, args);
-  va_end(args);
-  std::string out(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
-  std::vsnprintf(out.data(), out.size() + 1, format, again);
-  va_end(again);
-  return out;
-}
 
 }  // namespace
 
@@ -236,14 +225,14 @@ nlohmann::json morris_to_json(const MorrisResult& r) {
 }
 
 std::string morris_table(const MorrisResult& r) {
-  std::string out = text("Morris screening: %zu trajectories, %zu levels, seed %llu, %zu simulations\n", r.trajectories,
+  std::string out = printf_string("Morris screening: %zu trajectories, %zu levels, seed %llu, %zu simulations\n", r.trajectories,
                          r.levels, static_cast<unsigned long long>(r.seed), r.points.size());
   for (std::size_t q = 0; q < r.criteria.size(); ++q) {
     std::vector<MorrisEffect> e = r.effects[q];
     std::stable_sort(e.begin(), e.end(), [](const MorrisEffect& a, const MorrisEffect& b) { return a.mu_star > b.mu_star; });
-    out += text("\n%s (elementary effects: change over the key's whole range)\n", r.criteria[q].c_str());
-    out += text("  %-42s %13s %13s %13s\n", "key", "mu*", "mu", "sigma");
-    for (const MorrisEffect& m : e) out += text("  %-42s %13.5g %13.5g %13.5g\n", m.key.c_str(), m.mu_star, m.mu, m.sigma);
+    out += printf_string("\n%s (elementary effects: change over the key's whole range)\n", r.criteria[q].c_str());
+    out += printf_string("  %-42s %13s %13s %13s\n", "key", "mu*", "mu", "sigma");
+    for (const MorrisEffect& m : e) out += printf_string("  %-42s %13.5g %13.5g %13.5g\n", m.key.c_str(), m.mu_star, m.mu, m.sigma);
   }
   return out;
 }

@@ -6,7 +6,6 @@
 #include <numbers>
 #include <sstream>
 
-#include <cstdarg>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -16,6 +15,7 @@
 #include "engine/parallel.h"
 #include "engine/run.h"
 #include "reference/input_error.h"
+#include "reports/printf_string.h"
 
 namespace coscad {
 namespace {
@@ -28,17 +28,6 @@ constexpr double kAtol = 1e-13;
 // Halvings of the step tried before a key is said to have no room for one.
 constexpr int kMaxHalvings = 30;
 
-[[gnu::format(printf, 1, 2)]] std::string text(const char* format, ...) {
-  va_list args, again;
-  va_start(args, format);
-  va_copy(again, args);
-  const int n = std::vsnprintf(nullptr, 0, format, args);
-  va_end(args);
-  std::string out(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
-  std::vsnprintf(out.data(), out.size() + 1, format, again);
-  va_end(again);
-  return out;
-}
 
 bool starts_with(const std::string& s, const std::string& prefix) { return s.rfind(prefix, 0) == 0; }
 
@@ -410,31 +399,31 @@ nlohmann::json sensitivity_to_json(const SensitivityResult& r) {
 }
 
 std::string sensitivity_table(const SensitivityResult& r) {
-  std::string out = text("solver %s rtol %s atol %s, %zu simulations\n", to_string(r.case_run.solver.method).c_str(),
+  std::string out = printf_string("solver %s rtol %s atol %s, %zu simulations\n", to_string(r.case_run.solver.method).c_str(),
                          format_number(r.case_run.solver.rtol).c_str(), format_number(r.case_run.solver.atol).c_str(),
                          r.simulations);
   for (const std::string& name : r.criteria) {
     const std::vector<Row> rows = rows_of(r, name);
     if (rows.empty()) continue;
-    out += text("\n%s = %.6g\n", name.c_str(), rows.front().d->value);
-    out += text("  %-42s %12s %13s %10s %11s  %s\n", "key", "value", "derivative", "+- error", "elasticity", "note");
+    out += printf_string("\n%s = %.6g\n", name.c_str(), rows.front().d->value);
+    out += printf_string("  %-42s %12s %13s %10s %11s  %s\n", "key", "value", "derivative", "+- error", "elasticity", "note");
     for (const Row& row : rows) {
       const CriterionDerivative& d = *row.d;
       std::string note;
       if (d.argmax_moved) {
-        note = text("argmax moves from %.2f deg to", d.argmax_cam_angle_deg);
+        note = printf_string("argmax moves from %.2f deg to", d.argmax_cam_angle_deg);
         // The perturbed runs' angles as printed, each once (two runs often land on one sample).
         std::vector<std::string> seen;
         for (double a : d.moved_to_deg) {
-          const std::string at = text(" %.2f", a);
+          const std::string at = printf_string(" %.2f", a);
           if (std::find(seen.begin(), seen.end(), at) == seen.end()) seen.push_back(at), note += at;
         }
       }
-      out += text("  %-42s %12.5g %13.5g %10.2g %11.4g  %s\n", row.key->key.c_str(), row.key->value, d.derivative,
+      out += printf_string("  %-42s %12.5g %13.5g %10.2g %11.4g  %s\n", row.key->key.c_str(), row.key->value, d.derivative,
                   d.error, d.elasticity, note.c_str());
     }
   }
-  for (const auto& [k, why] : r.skipped) out += text("\nskipped %s: %s\n", k.c_str(), why.c_str());
+  for (const auto& [k, why] : r.skipped) out += printf_string("\nskipped %s: %s\n", k.c_str(), why.c_str());
   return out;
 }
 

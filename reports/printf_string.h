@@ -1,4 +1,5 @@
-// printf into a std::string of any length, for the writers of reports/
+// printf into a std::string of any length, for the writers of reports/ and
+// the engine's text tables (sensitivity, Morris)
 // (the library stays free of fmt, which the installed package does not
 // depend on).
 #pragma once
