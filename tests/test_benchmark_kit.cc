@@ -285,7 +285,8 @@ TEST_CASE("benchmark compare: the reduced tiers' flights, separation speed and r
   SECTION("a flight where the reference stays in contact fails") {
     std::ofstream(f.kit / "reference" / "one_mass_fixture.json") << R"({"tier": "one_mass", "flights": []})";
     f.submit(R"({"flights": [{"lift_off": {"cam_angle_deg": 95.89}, "duration_deg": 0.1}]})");
-    const CheckResult* r = check_named(f.compare(), "one_mass_fixture.flights.count");
+    const BenchmarkComparison c = f.compare();  // kept: check_named points into it
+    const CheckResult* r = check_named(c, "one_mass_fixture.flights.count");
     REQUIRE(r);
     CHECK_FALSE(r->passed);
   }
