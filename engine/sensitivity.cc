@@ -167,7 +167,8 @@ std::vector<std::string> default_sensitivity_keys(const Case& c) {
   static const std::vector<std::string> tolerances{"lift_error.size_tolerance_m", "lift_error.waviness_sd_m",
                                                    "lift_error.waviness_sd_dwell_m"};
   std::vector<std::string> keys;
-  for (const auto& [k, v] : resolved_case_values(c)) {
+  for (const auto& [name, v] : resolved_case_values(c)) {
+    const std::string& k = name;  // a lambda below reads it (clang 14 cannot capture a structured binding)
     const double* d = std::get_if<double>(&v);
     if (!d || *d == 0.0 || is_integer_key(k)) continue;
     if (std::find(left_out.begin(), left_out.end(), k) != left_out.end()) continue;
