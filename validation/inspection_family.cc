@@ -225,27 +225,10 @@ JointFamilyResult run_inspection_family(const InspectionFamilySpec& f, const std
       }
     }
   }
-  std::vector<double> thesis(values.size());
-  std::vector<std::vector<double>> realisations(out.samples, std::vector<double>(values.size()));
-  for (std::size_t v = 0; v < values.size(); ++v) {
-    thesis[v] = values[v].thesis;
-    for (std::size_t r = 0; r < out.samples; ++r) realisations[r][v] = columns[v][r];
-  }
-  const JointDistances d = joint_distances(thesis, realisations);
-  out.best_index = d.nearest;
-  out.best_seed = f.seed + d.nearest;
-  out.thesis_distance = d.thesis_distance;
-  out.percentile = d.percentile;
-  std::vector<double> sorted = d.leave_one_out;
-  std::sort(sorted.begin(), sorted.end());
-  out.median_distance = percentile_sorted(sorted, 50.0);
-  out.p95_distance = percentile_sorted(sorted, kOutlierPercentile);
-  for (std::size_t v = 0; v < values.size(); ++v) {
-    values[v].best = realisations[d.nearest][v];
-    values[v].deviation = capped_relative_deviation(values[v].best, values[v].thesis);
-    if (std::abs(values[v].deviation) <= 0.10) ++out.within_10_percent;
-  }
-  out.values = std::move(values);
+  const JointScore scored = score_joint_family(std::move(values), columns, out);
+  const std::vector<std::vector<double>>& realisations = scored.realisations;
+  std::vector<double> thesis(out.values.size());
+  for (std::size_t v = 0; v < out.values.size(); ++v) thesis[v] = out.values[v].thesis;
 
   // Which table carries the distance: each table's share of d_T, and the
   // percentile of the family without its last table (Table 6.14's ratings,

@@ -136,6 +136,33 @@ JointDistances joint_distances(const std::vector<double>& thesis, const std::vec
   return out;
 }
 
+JointScore score_joint_family(std::vector<JointValue> values, const std::vector<std::vector<double>>& columns,
+                              JointFamilyResult& out) {
+  std::vector<double> thesis(values.size());
+  std::vector<std::vector<double>> realisations(out.samples, std::vector<double>(values.size()));
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    thesis[v] = values[v].thesis;
+    for (std::size_t r = 0; r < out.samples; ++r) realisations[r][v] = columns[v][r];
+  }
+  const JointDistances d = joint_distances(thesis, realisations);
+  out.best_index = d.nearest;
+  out.best_seed = out.seed + d.nearest;
+  out.thesis_distance = d.thesis_distance;
+  out.percentile = d.percentile;
+  std::vector<double> sorted = d.leave_one_out;
+  std::sort(sorted.begin(), sorted.end());
+  out.median_distance = percentile_sorted(sorted, 50.0);
+  out.p95_distance = percentile_sorted(sorted, kOutlierPercentile);
+  for (std::size_t v = 0; v < values.size(); ++v) {
+    values[v].best = realisations[d.nearest][v];
+    values[v].deviation = capped_relative_deviation(values[v].best, values[v].thesis);
+    if (std::abs(values[v].deviation) <= 0.10) ++out.within_10_percent;
+  }
+  out.values = std::move(values);
+  return {d, std::move(realisations)};
+}
+
+
 namespace {
 
 JointFamilyResult run_family(const FamilySpec& f, const std::filesystem::path& validation_dir, std::size_t samples,
@@ -215,27 +242,7 @@ JointFamilyResult run_family(const FamilySpec& f, const std::filesystem::path& v
     values.push_back(std::move(p.value));
     columns.push_back(std::move(raw));
   }
-  std::vector<double> thesis(values.size());
-  std::vector<std::vector<double>> realisations(out.samples, std::vector<double>(values.size()));
-  for (std::size_t v = 0; v < values.size(); ++v) {
-    thesis[v] = values[v].thesis;
-    for (std::size_t r = 0; r < out.samples; ++r) realisations[r][v] = columns[v][r];
-  }
-  const JointDistances d = joint_distances(thesis, realisations);
-  out.best_index = d.nearest;
-  out.best_seed = f.seed + d.nearest;
-  out.thesis_distance = d.thesis_distance;
-  out.percentile = d.percentile;
-  std::vector<double> sorted = d.leave_one_out;
-  std::sort(sorted.begin(), sorted.end());
-  out.median_distance = percentile_sorted(sorted, 50.0);
-  out.p95_distance = percentile_sorted(sorted, kOutlierPercentile);
-  for (std::size_t v = 0; v < values.size(); ++v) {
-    values[v].best = realisations[d.nearest][v];
-    values[v].deviation = capped_relative_deviation(values[v].best, values[v].thesis);
-    if (std::abs(values[v].deviation) <= 0.10) ++out.within_10_percent;
-  }
-  out.values = std::move(values);
+  score_joint_family(std::move(values), columns, out);
 
   CheckResult& c = out.check;
   c.id = f.id + ".consistency";

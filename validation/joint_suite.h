@@ -91,6 +91,18 @@ struct JointDistances {
 // least two realisations, each as long as `thesis`.
 JointDistances joint_distances(const std::vector<double>& thesis, const std::vector<std::vector<double>>& realisations);
 
+// Scores a family's values: columns[v][r] is value v of realisation r. Sets
+// out's distances, percentile, median and p95 of the leave-one-out
+// distances, the best realisation (out.seed + its index) and each value's
+// best and deviation, moves `values` into out.values, and returns the
+// distances with the realisations as rows (realisations[r][v]).
+struct JointScore {
+  JointDistances distances;
+  std::vector<std::vector<double>> realisations;
+};
+JointScore score_joint_family(std::vector<JointValue> values, const std::vector<std::vector<double>>& columns,
+                              JointFamilyResult& out);
+
 // Runs every family in `data_dir`/validation/joint; `samples` > 0
 // overrides the families' N. `progress` (may be empty) is told each family
 // and case. Throws InputError for a malformed family or table.
